@@ -26,8 +26,19 @@ TIME_EPS = 1e-6  # [s]
 Condition = Callable[[], tuple[bool, str]]
 
 
+@dataclass(frozen=True)
+class Always:
+    """A condition that always holds (a pure timer's), a value rather than a closure so a
+    sequencer pickles as a checkpoint."""
+
+    why: str = "timer"
+
+    def __call__(self) -> tuple[bool, str]:
+        return True, self.why
+
+
 def always(why: str = "timer") -> Condition:
-    return lambda: (True, why)
+    return Always(why)
 
 
 @dataclass

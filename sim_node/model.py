@@ -98,6 +98,13 @@ class Model(NamedTuple):
     ib: np.ndarray  # the int64 buffer every int field views
     lay: np.ndarray  # int64 [len(LAYOUT), 4]: offset in its buffer, then up to 3 dimensions
 
+    def __reduce__(self):
+        # pickled (and deep-copied) as its buffers, so the copy's fields are views into
+        # the copy's buffers again: field by field, each view would become an independent
+        # array, and writes into one (wrenches, counters) would no longer reach the
+        # buffers the compiled code reads (a checkpoint would fly a different vehicle)
+        return from_buffers, (self.fb, self.ib, self.lay)
+
 
 # The Model's fields in order: (name, f = float64 / i = int64, number of dimensions; 0: a
 # scalar). build() packs them into two flat buffers; from_flat() remakes the tuple inside
@@ -187,6 +194,12 @@ def build(**fields) -> Model:
         used[kind] += a.size
     fb = np.concatenate(parts["f"] + [np.zeros(1)])  # never empty
     ib = np.concatenate(parts["i"] + [np.zeros(1, dtype=np.int64)])
+    return from_buffers(fb, ib, lay)
+
+
+def from_buffers(fb: np.ndarray, ib: np.ndarray, lay: np.ndarray) -> Model:
+    """The Model whose fields are views into fb and ib as laid out in lay (build's
+    buffers, or a pickled Model's: see Model.__reduce__)."""
     views = {}
     for k, (name, kind, nd) in enumerate(LAYOUT):
         buf = fb if kind == "f" else ib
