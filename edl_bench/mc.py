@@ -42,7 +42,6 @@ import math
 import os
 import shutil
 import socket
-import subprocess
 import sys
 import time
 import traceback
@@ -51,6 +50,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
+from edl_bench.provenance import git_revision
 from edl_core.names import Ev, Source
 from edl_core.params import ParameterError
 from edl_core.seeds import case_seed
@@ -69,26 +69,6 @@ def case_name(i: int) -> str:
 
 def _sha256(path: Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
-
-
-def _git_revision() -> str:
-    try:
-        rev = subprocess.run(
-            ["git", "-C", str(REPO), "rev-parse", "HEAD"],
-            capture_output=True,
-            text=True,
-            timeout=10,
-            check=True,
-        ).stdout.strip()
-        dirty = subprocess.run(
-            ["git", "-C", str(REPO), "status", "--porcelain"],
-            capture_output=True,
-            text=True,
-            timeout=10,
-        ).stdout.strip()
-        return rev + ("+dirty" if dirty else "")
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
 
 
 def _clean(x: Any) -> Any:
@@ -344,7 +324,7 @@ def new_manifest(
         "files": files,
         "sha256": {k: _sha256(Path(v)) for k, v in files.items()}
         | {"dispersions": _sha256(dispersions), "constraints": _sha256(constraints)},
-        "git": _git_revision(),
+        "git": git_revision(),
         "created": time.strftime("%Y-%m-%d %H:%M:%S"),
         "command": " ".join(["edl", *sys.argv[1:]]) if sys.argv else "",
     }
@@ -556,7 +536,7 @@ def run_campaign(
         if cases is not None and cases > man["cases"]:
             man["cases"] = int(cases)
         bags = bool(man["bags"])
-        rev = _git_revision()
+        rev = git_revision()
         if rev != man["git"]:
             log(
                 f"edl mc: WARNING the code changed since the campaign started ({man['git']} -> "

@@ -18,7 +18,6 @@ import argparse
 import json
 import os
 import shutil
-import subprocess
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -27,6 +26,7 @@ from pathlib import Path
 
 import yaml
 
+from edl_bench.provenance import git_revision
 from edl_bench.scenario import CONFIG_DIR
 from edl_core.params import ParameterError, read_yaml
 
@@ -183,8 +183,8 @@ def run_study(
     with page.open("a") as f:
         f.write(
             f"Made by `{meta['command']}` ({mode}, seed {seed}, {len(results)} cases, "
-            f"{meta['wall_time_s']:.0f} s wall) at commit {_commit()}; the cases' bags and "
-            f"summaries were in `{out.name}/cases/` (not kept in git).\n"
+            f"{meta['wall_time_s']:.0f} s wall) at commit {git_revision(short=True)}; the "
+            f"cases' bags and summaries were in `{out.name}/cases/` (not kept in git).\n"
         )
     log(f"edl study: report {page}")
     if publish is not None:
@@ -193,19 +193,6 @@ def run_study(
             shutil.copy2(f, publish / f.name)
         log(f"edl study: report copied to {publish}")
     return results
-
-
-def _commit() -> str:
-    """The checkout's commit (and '+changes' if the tree differs from it), for reports."""
-    try:
-        run = subprocess.run
-        head = run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"],
-                   capture_output=True, text=True, check=True).stdout.strip()  # fmt: skip
-        dirty = run(["git", "-C", str(REPO), "status", "--porcelain", "--untracked-files=no"],
-                    capture_output=True, text=True, check=True).stdout.strip()  # fmt: skip
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-    return head + ("+changes" if dirty else "")
 
 
 def cmd_study(args: argparse.Namespace) -> int:
