@@ -23,6 +23,7 @@ import sys
 import time
 from pathlib import Path
 
+from edl_bench import checkpoints as ckpts
 from edl_core.params import ParameterError
 
 REPO = Path(__file__).resolve().parent.parent
@@ -52,15 +53,36 @@ def cmd_run(args: argparse.Namespace) -> int:
                 "--dds-interface: give --domain-id N too: the flight computer must join the "
                 "same ROS_DOMAIN_ID (without it a run gets a random free one of 1..100)"
             )
-        sc = _validate(args.scenario, args.seed)
+        start, when = None, ckpts.parse_when(args.checkpoint_at)
+        if args.from_ is not None:
+            start = ckpts.load(Path(args.from_))
+            if args.scenario is not None and args.scenario != start.spec.name:
+                raise DdsError(
+                    f"--from {args.from_}: a checkpoint of {start.spec.name}, not of "
+                    f"{args.scenario} (leave --scenario out)"
+                )
+            if args.seed is not None and args.seed != start.seed:
+                raise DdsError(f"--from {args.from_}: seed {start.seed}, not {args.seed}")
+            sc, args.seed = start.spec, start.seed
+            print(f"edl run: from {start.describe()}", flush=True)
+        else:
+            args.seed = 0 if args.seed is None else args.seed
+            sc = _validate(args.scenario or DEFAULT_SCENARIO, args.seed)
+        if when and args.mode != "inprocess":
+            raise DdsError(
+                "--checkpoint-at: checkpoints are written in process (--mode inprocess); the "
+                "bench equals it to the last bit, and starts from one with --from"
+            )
         plan = _plan(args.faults or sc.faults, sc)
+        if plan is not None and (when or start is not None):
+            raise DdsError("--faults: not with --checkpoint-at or --from (not yet)")
         if args.pacing == "realtime" and (args.mode != "bench" or plan is not None):
             raise DdsError(
                 "--pacing realtime: on the bench only (--mode bench), without a fault plan"
             )
         if args.rate <= 0.0:
             raise DdsError(f"--rate {args.rate:g}: must be positive (sim s per wall s)")
-    except (ParameterError, DdsError) as exc:
+    except (ParameterError, DdsError, ckpts.CheckpointError) as exc:
         print(f"edl run: {exc}", file=sys.stderr)
         print("edl run: nothing was run or recorded", file=sys.stderr)
         return 2
@@ -82,9 +104,21 @@ def cmd_run(args: argparse.Namespace) -> int:
             live = LiveView(args.live)
             print(f"edl run: Foxglove live view on {live.url}", flush=True)
         try:
+            writer = ckpts.Writer(out, when, sc, args.seed) if when else None
             res = run_inprocess(
-                sc, args.seed, out, plan=plan, live=live, live_wait_s=args.live_wait
+                sc,
+                args.seed,
+                out,
+                plan=plan,
+                live=live,
+                live_wait_s=args.live_wait,
+                checkpoints=writer,
+                start=start,
             )
+            for w, d in (writer.written if writer else {}).items():
+                print(f"edl run: checkpoint after {w}: {d}")
+            for w in sorted(set(when) - set(writer.written if writer else ())):
+                print(f"edl run: checkpoint after {w}: not taken (the run never got there)")
         finally:
             if live is not None:
                 live.close()
@@ -112,6 +146,7 @@ def cmd_run(args: argparse.Namespace) -> int:
                 plan=plan,
                 live=live,
                 pacing=(args.pacing, args.rate, args.deadline_policy),
+                checkpoint=None if start is None else start.path,
             )
         except BenchError as exc:
             print(f"edl run: bench failed: {exc}", file=sys.stderr)
@@ -123,7 +158,8 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     extra = {"wall_time_s": wall, "run_wall_time_s": res["wall_time_s"]}
     if res["wall_time_s"] > 0:
-        extra["sim_to_wall_ratio"] = res["sim_time_s"] / res["wall_time_s"]
+        flown = res["sim_time_s"] - res.get("sim_start_s", 0.0)
+        extra["sim_to_wall_ratio"] = flown / res["wall_time_s"]
     data = read_run(out)
     summary = write_summary(out, out, sc.name, args.mode, args.seed, extra, data=data)
     f = summary["figures"]
@@ -258,10 +294,27 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="edl", description="edl-bench rig")
     sub = ap.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="fly a scenario, record it to MCAP, write summary.json")
-    r.add_argument("--scenario", default=DEFAULT_SCENARIO, help="name in config/scenarios or path")
+    r.add_argument(
+        "--scenario", default=None, help=f"name in config/scenarios or path ({DEFAULT_SCENARIO})"
+    )
     r.add_argument("--mode", choices=("bench", "inprocess"), default="bench")
     r.add_argument("--out", default=None, help="output (bag) directory; default bags/<run>")
-    r.add_argument("--seed", type=int, default=0)
+    r.add_argument("--seed", type=int, default=None, help="run seed (0; --from: its own)")
+    r.add_argument(
+        "--checkpoint-at",
+        action="append",
+        default=None,
+        metavar="WHEN",
+        help="in process: write a checkpoint after event WHEN (or at cycle:N) to "
+        "OUT/checkpoints/WHEN (repeat, or comma-separate)",
+    )
+    r.add_argument(
+        "--from",
+        dest="from_",
+        default=None,
+        metavar="CHECKPOINT",
+        help="start from a checkpoint directory (its scenario and seed), bench or in process",
+    )
     r.add_argument(
         "--faults",
         default=None,

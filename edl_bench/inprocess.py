@@ -20,6 +20,7 @@ import time
 from pathlib import Path
 
 from edl_bench import cores
+from edl_bench.checkpoints import Start, Writer
 from edl_bench.scenario import RunSpec
 from edl_core.contract import Status
 from edl_core.params import edited
@@ -115,21 +116,36 @@ def run_inprocess(
     trace=None,
     compression: str | None = "zstd",
     plan: FaultPlan | None = None,
+    checkpoints: Writer | None = None,
+    start: Start | None = None,
 ) -> dict:
-    """Fly the run; returns {'wall_time_s', 'sim_time_s', 'cycles', 'finish_reason'}.
+    """Fly the run; returns {'wall_time_s', 'sim_time_s', 'sim_start_s', 'cycles',
+    'finish_reason'}.
 
     `bag_dir`: record the bag there (chunks `compression`ed: None, 'zstd' or 'lz4');
     `live`: a live view (edl_ros.live.LiveView) fed every recorded message (the run waits
     up to `live_wait_s` for its first client); `trace`: a further sink
     (edl_bench.bagdata.TraceSink) fed the same contract objects, which asks for the truth
     snapshot only at the cycles it keeps; `plan`: a fault plan (fault_node.plan) flown
-    with the injector between the cores."""
-    sim = cores.make_sim(spec, seed)
-    radar = cores.make_radar(spec, seed)
-    script = cores.make_commander(spec, sim)
-    fsw = cores.make_fsw(spec, seed) if script is None else None
+    with the injector between the cores; `checkpoints`: write the checkpoints it asks
+    for (edl_bench.checkpoints.Writer; needs `bag_dir`); `start`: fly on from a checkpoint
+    (its cores, spec and seed; edl_bench.checkpoints.load)."""
+    if start is not None:
+        spec, seed = start.spec, start.seed
+        sim, radar = start.sim, start.radar
+        script = start.commander if spec.commander == "scripted" else None
+        fsw = start.commander if script is None else None
+    else:
+        sim = cores.make_sim(spec, seed)
+        radar = cores.make_radar(spec, seed)
+        script = cores.make_commander(spec, sim)
+        fsw = cores.make_fsw(spec, seed) if script is None else None
     if plan is not None and script is not None:
         raise ValueError(f"fault plan {plan.name}: a scripted run has no flight software")
+    if plan is not None and (checkpoints is not None or start is not None):
+        raise ValueError(f"fault plan {plan.name}: not with checkpoints (not yet)")
+    if checkpoints is not None and bag_dir is None:
+        raise ValueError("checkpoints are written beside a bag: give bag_dir")
     inj = Injector(plan, seed, sim.dt) if plan is not None else None
     topics = TOPICS if inj is None else (*TOPICS, *FAULT_TOPICS)
     bag = None
@@ -142,13 +158,15 @@ def run_inprocess(
     if bag:
         with edited(spec.edits):
             views = SceneViews.from_files(sim.env, sim.vehicle, spec.truth.files.get("radar"))
-    touchdown_sent = False
+    touchdown_sent = bool(start.rig.get("touchdown_sent", False)) if start else False
+    ckw = checkpoints
 
     def records() -> None:
         for rec in inj.take_records():
             if bag:
                 bag.put("fault/records", rec)
 
+    t_start = sim.t
     t0 = time.perf_counter()
     try:
         if bag:
@@ -158,6 +176,8 @@ def run_inprocess(
                 "sim/status", Status(Status.RUNNING, sim.cycle, sim.t, sim.dt, "lock-step running")
             )
         while True:
+            for when in ckw.due(sim.cycle) if ckw is not None else ():
+                ckw.write(when, sim, radar, fsw or script, {"touchdown_sent": touchdown_sent})
             # the snapshot is built only when someone reads it: a sink, or a powered radar
             want = bool(sink) and sink.wants_truth(sim)
             truth = sim.truth() if want or sim.radar_power else None
@@ -178,6 +198,8 @@ def run_inprocess(
                 evs = sim.take_events()
                 for ev in evs:
                     sink.put("sim/events", ev)
+                if ckw is not None:
+                    ckw.seen([e.name for e in evs], sim.cycle)
                 if inj is not None:
                     inj.note_events(evs)
                 if sim.touchdown is not None and not touchdown_sent:
@@ -200,6 +222,8 @@ def run_inprocess(
                     sink.put("fsw/phase", out.phase)
                 for ev in out.events:
                     sink.put("fsw/events", ev)
+                if ckw is not None:
+                    ckw.seen([e.name for e in out.events], sim.cycle)
                 if out.nav is not None and bag:
                     bag.put("fsw/nav", out.nav)
                     if odometry.due(out.nav.cycle):
@@ -222,6 +246,8 @@ def run_inprocess(
                 evs = sim.take_events()
                 for ev in evs if sink else ():
                     sink.put("sim/events", ev)
+                if ckw is not None:
+                    ckw.seen([e.name for e in evs], sim.cycle)
                 if inj is not None:
                     inj.note_events(evs)
             sim.advance()
@@ -237,6 +263,7 @@ def run_inprocess(
     return {
         "wall_time_s": time.perf_counter() - t0,
         "sim_time_s": sim.t,
+        "sim_start_s": t_start,
         "cycles": sim.cycle,
         "finish_reason": sim.finish_reason,
     }

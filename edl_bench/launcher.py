@@ -17,6 +17,10 @@ In real time (`pacing` ("realtime", rate, deadline policy)) sim_node paces the c
 the wall clock and applies the newest command it holds; sim_node and fsw_node publish
 their timing on /diagnostics, which the recorder records.
 
+From a checkpoint (`checkpoint`, edl_bench.checkpoints) every node gets its directory as
+the `checkpoint` parameter and loads its own part only (fsw_node the flight software's);
+the run starts at the checkpoint's cycle, in lock-step or in real time.
+
 With a live view (`live`), the live bridge (edl_ros.live_bridge) starts before the nodes,
 and every node waits for one reader more (the bridge) before its first cycle.
 """
@@ -90,16 +94,24 @@ def run_bench(
     plan: FaultPlan | None = None,
     live: tuple[int, float] | None = None,
     pacing: tuple[str, float, str] = ("lockstep", 1.0, "count"),
+    checkpoint: Path | None = None,
 ) -> dict:
     """Fly the run on the bench, recorded to `out`; returns the sim's result. `live`:
-    (port, seconds to wait for a Foxglove client) to serve the run live."""
+    (port, seconds to wait for a Foxglove client) to serve the run live; `checkpoint`: a
+    checkpoint directory every node starts from (each reads its own part; `spec` and
+    `seed` must be the checkpoint's: edl_bench.checkpoints.load)."""
     out = Path(out)
     if plan is not None and spec.commander == "scripted":
         raise BenchError(f"fault plan {plan.name}: a scripted run has no flight software")
+    if plan is not None and checkpoint is not None:
+        raise BenchError(f"fault plan {plan.name}: not from a checkpoint (not yet)")
     with Harness(out, dds, domain_id) as h:
         edits = h.write("edits.yaml", spec.edits_yaml()) if spec.edits else None
         params = run_parameters(spec, seed, edits, stall_timeout=timeout)
         result_file = h.work / "sim_result.json"
+        if checkpoint is not None:
+            for p in params.values():
+                p["checkpoint"] = str(Path(checkpoint).resolve())
         params["sim_node"]["result_file"] = str(result_file)
         if spec.commander == "scripted":  # no flight software reads the radar
             params["radar_node"]["min_subscribers"] = 1  # the recorder is its only reader

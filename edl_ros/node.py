@@ -33,6 +33,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from edl_core.checkpoint import CheckpointError, read_part
 from edl_core.params import ParameterError, edited
 
 from . import convert
@@ -52,6 +53,7 @@ COMMON = {
     "edits_file": ("", "YAML of parameter edits (file -> {dotted key: value}), or empty"),
     "min_subscribers": (2, "readers each output topic waits for before the first cycle"),
     "discovery_timeout": (60.0, "[s] wait for peers this long; <= 0 waits forever"),
+    "checkpoint": ("", "checkpoint directory to start from (edl_core.checkpoint), or empty"),
 }
 START_HINT = "start edl_recorder (or set min_subscribers:=1 to run without one)"
 SAME_ENV_HINT = (
@@ -155,6 +157,19 @@ class EdlNode(Node):
         with edited(self.edits):
             return make()
 
+    def core(self, role: str, make: Callable[[], Any]) -> Any:
+        """The node's core: built (`build`), or this node's part of the checkpoint named by
+        the `checkpoint` parameter (only that part is read: edl_core.checkpoint)."""
+        path = self.params["checkpoint"]
+        if not path:
+            return self.build(make)
+        obj, man = read_part(Path(path), role)
+        self.checkpoint_manifest = man
+        self.get_logger().info(
+            f"from checkpoint {path}: {role} at cycle {man['cycle']} (t {man['t']:.3f} s)"
+        )
+        return obj
+
     # ------------------------------------------------------------ endpoints
     def output(self, name: str) -> Out:
         return Out(self, by_name(name))
@@ -252,6 +267,9 @@ def run_node(make_node: Callable[[], EdlNode], args=None) -> int:
         code = 130 if node is None else node.interrupted_code
     except ParameterError as exc:
         print(f"parameter error: {exc}", file=sys.stderr, flush=True)
+        code = 2
+    except CheckpointError as exc:
+        print(f"checkpoint error: {exc}", file=sys.stderr, flush=True)
         code = 2
     except TimeoutError as exc:
         name = node.get_name() if node else "node"

@@ -57,7 +57,7 @@ class FswNode(EdlNode):
         self.fault_bus = bool(self.params["fault_bus"])
         self.received = {s: 0 for s in FAULT_BUS}
         self.ticks: list[tuple[int, float, dict]] = []
-        self.fsw: FlightSoftware = self.build(lambda: FlightSoftware.from_inputs(self.inputs))
+        self.fsw: FlightSoftware = self.core("fsw", lambda: FlightSoftware.from_inputs(self.inputs))
         self.p_cmd = self.output("fsw/command")
         self.p_events = self.output("fsw/events")
         self.p_phase = self.output("fsw/phase")

@@ -39,7 +39,7 @@ class RadarNode(EdlNode):
         self.fault_states: dict[int, list] = {}
         if self.fault_bus:  # before the wait: fault_node waits for this reader
             self.s_faults = self.input("fault/radar", self._on_fault_state)
-        self.radar: Radar = self.build(lambda: Radar.from_inputs(self.inputs, self.seed))
+        self.radar: Radar = self.core("radar", lambda: Radar.from_inputs(self.inputs, self.seed))
         self.pub = self.output("radar/measurement")
         self.done = False
         self.s_status = self.input("sim/status", self._on_status)

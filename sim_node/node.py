@@ -76,11 +76,11 @@ class SimNode(EdlNode):
             },
         )
         self.stall_timeout = float(self.params["stall_timeout"])
-        self.sim: TruthSim = self.build(lambda: TruthSim.from_inputs(self.inputs, self.seed))
+        self.sim: TruthSim = self.core("sim", lambda: TruthSim.from_inputs(self.inputs, self.seed))
         self.script = None
         if "timeline" in self.inputs.files:
-            self.script = self.build(
-                lambda: load_commander(self.inputs.files["timeline"], self.sim.vehicle)
+            self.script = self.core(
+                "script", lambda: load_commander(self.inputs.files["timeline"], self.sim.vehicle)
             )
         self.p_clock = self.output("/clock")
         self.p_truth = self.output("truth/state")
@@ -109,7 +109,8 @@ class SimNode(EdlNode):
             raise ValueError(f"deadline_policy {self.policy!r}: count, warn or fail")
         self.p_diag = self.output("/diagnostics") if self.pacing == "realtime" else None
         self.result = {"finish_reason": "interrupted"}
-        self._touchdown_sent = False
+        rig = getattr(self, "checkpoint_manifest", {}).get("rig", {})
+        self._touchdown_sent = bool(rig.get("touchdown_sent", False))
 
     def _option_defaults(self):
         return dict(_OPTIONS)
@@ -184,6 +185,7 @@ class SimNode(EdlNode):
             + (" (scripted timeline)" if self.script else " (lock-step with fsw_node)")
             + (f", paced in real time x{self.rate:g}" if self.pacing == "realtime" else "")
         )
+        self.t_start = sim.t
         t0 = time.perf_counter()
         if self.pacing == "realtime":
             return self._run_realtime(t0)
@@ -218,6 +220,7 @@ class SimNode(EdlNode):
             "finish_reason": sim.finish_reason,
             "cycles": sim.cycle,
             "sim_time_s": sim.t,
+            "sim_start_s": self.t_start,
             "wall_time_s": wall,
         }
         self.get_logger().info(
@@ -287,6 +290,7 @@ class SimNode(EdlNode):
             "finish_reason": sim.finish_reason,
             "cycles": sim.cycle,
             "sim_time_s": sim.t,
+            "sim_start_s": self.t_start,
             "wall_time_s": wall,
             **counts,
         }

@@ -25,12 +25,13 @@ def run_edl(args: list[str], timeout: float = 600.0, env: dict | None = None):
     )
 
 
-def run_scenario(tmp_path_factory, scenario: str, mode: str) -> Path:
-    """`edl run` into a fresh directory; returns it (bag + summary.json + logs/). On the
-    bench, the sockets of its processes are sampled from /proc while it runs and saved
-    beside it (`sockets(out)`)."""
+def run_scenario(tmp_path_factory, scenario: str, mode: str, *more: str) -> Path:
+    """`edl run` into a fresh directory (with the options `more`); returns it (bag +
+    summary.json + logs/). On the bench, the sockets of its processes are sampled from
+    /proc while it runs and saved beside it (`sockets(out)`)."""
     out = tmp_path_factory.mktemp(f"{scenario}_{mode}") / "run"
     args = ["run", "--scenario", scenario, "--mode", mode, "--out", str(out), "--no-report"]
+    args += list(more)
     if mode != "bench":
         res = run_edl(args)
         assert res.returncode == 0, f"edl run failed:\n{res.stdout}\n{res.stderr}"

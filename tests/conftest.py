@@ -13,7 +13,8 @@ Session fixtures run each scenario once and share the output directory (bag +
 summary.json + logs/): `drop_bench` / `drop_inprocess` / `drop_inprocess_again` (the
 paper's first verification case, on the bench as real processes over DDS, and twice in one
 process), `scripted_inprocess` (the truth flown by the scripted timeline),
-`nominal_inprocess` / `nominal_bench` (the closed-loop nominal EDL)."""
+`nominal_inprocess` / `nominal_bench` (the closed-loop nominal EDL; the in-process one also
+writes a checkpoint at mortar fire)."""
 
 from __future__ import annotations
 
@@ -58,7 +59,9 @@ def scripted_inprocess(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="session")
 def nominal_inprocess(tmp_path_factory) -> Path:
-    return run_scenario(tmp_path_factory, "nominal", "inprocess")
+    """Also writes a checkpoint at mortar fire (checkpoints leave a run unchanged:
+    tests/integration/test_checkpoint.py), for the tail tests."""
+    return run_scenario(tmp_path_factory, "nominal", "inprocess", "--checkpoint-at", "mortar_fire")
 
 
 @pytest.fixture(scope="session")

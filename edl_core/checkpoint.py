@@ -1,0 +1,134 @@
+"""Checkpoints: the complete state of the cores at the start of one lock-step cycle.
+
+A checkpoint is a directory::
+
+    checkpoint.json   what it is: format, scenario, seed, cycle, time, the event it was
+                      taken after, the code revision, each part's SHA-256, the rig's state
+    sim.pkl           the truth core (sim_node.core.TruthSim)
+    radar.pkl         the radar core (radar_node.core.Radar)
+    fsw.pkl           the flight software (fsw_node.core.FlightSoftware), or
+    script.pkl        the scripted timeline (sim_node.scripted), in a run without one
+    spec.pkl          the run's specification (edl_bench.scenario.RunSpec: files, edits)
+
+Each part is one core pickled whole (its random generators included), so a run started
+from it continues exactly as the run that wrote it: a lock-step tail equals the original's
+to the last bit (tests/integration/test_checkpoint.py, tests/bench/test_checkpoint_bench.py).
+Each process loads only its own part: `read_part` restricts what a part may name to the
+modules of its own node and the floor (a flight-software part that names a sim_node or
+radar_node class is refused, so fsw_node never loads truth code through a checkpoint), and
+checks the part's hash and type before anything runs. Pickle runs code named in the file:
+load only checkpoints this rig wrote (the restriction bounds it to the bench's own
+modules, it is not a sandbox).
+
+This module is ROS-free and below the nodes (edl_core): the in-process runner writes
+checkpoints (edl_bench.checkpoints), every runner and node reads them.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import pickle
+from pathlib import Path
+from typing import Any
+
+FORMAT = 1
+MANIFEST = "checkpoint.json"
+# what each part is, and the top-level packages its pickle may name beside the floor's
+PARTS = {
+    "sim": ("sim_node.core.TruthSim", ("sim_node",)),
+    "radar": ("radar_node.core.Radar", ("radar_node",)),
+    "fsw": ("fsw_node.core.FlightSoftware", ("fsw_node",)),
+    "script": ("sim_node.scripted.ScriptedCommander", ("sim_node",)),
+    # the run's specification (files, edits, timing), which only the rig reads
+    "spec": ("edl_bench.scenario.RunSpec", ("edl_bench", "sim_node", "radar_node", "fsw_node")),
+}
+FLOOR = ("edl_core", "numpy", "builtins", "copyreg", "collections", "_codecs", "pathlib")
+
+
+class CheckpointError(ValueError):
+    """A checkpoint that cannot be used; the message names the file and the reason."""
+
+
+def _type_name(obj: Any) -> str:
+    return f"{type(obj).__module__}.{type(obj).__qualname__}"
+
+
+def write(directory: Path, parts: dict[str, Any], meta: dict[str, Any]) -> Path:
+    """Write the cores `parts` (role -> object, roles of PARTS) and the manifest with
+    `meta` (scenario, seed, cycle, t, event, ...) into `directory` (created; must be new)."""
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=False)
+    digests = {}
+    for role, obj in parts.items():
+        want = PARTS[role][0]
+        if _type_name(obj) != want:
+            raise CheckpointError(f"checkpoint part {role}: a {_type_name(obj)}, not a {want}")
+        blob = pickle.dumps(obj, protocol=5)
+        (directory / f"{role}.pkl").write_bytes(blob)
+        digests[role] = hashlib.sha256(blob).hexdigest()
+    man = {"format": FORMAT, **meta, "parts": digests}
+    (directory / MANIFEST).write_text(json.dumps(man, indent=1, sort_keys=True) + "\n")
+    return directory
+
+
+def manifest(directory: Path) -> dict[str, Any]:
+    """The checkpoint's manifest, checked for form (CheckpointError naming what is wrong)."""
+    directory = Path(directory)
+    path = directory / MANIFEST
+    if not directory.is_dir():
+        raise CheckpointError(f"checkpoint {directory}: no such directory")
+    try:
+        man = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise CheckpointError(f"checkpoint {directory}: no {MANIFEST} (not a checkpoint)") from None
+    except (OSError, ValueError) as exc:
+        raise CheckpointError(f"checkpoint {path}: unreadable ({exc})") from None
+    if not isinstance(man, dict) or man.get("format") != FORMAT:
+        got = man.get("format") if isinstance(man, dict) else None
+        raise CheckpointError(f"checkpoint {path}: format {got!r}, this rig reads {FORMAT}")
+    for key in ("scenario", "seed", "cycle", "t", "parts"):
+        if key not in man:
+            raise CheckpointError(f"checkpoint {path}: no {key!r}")
+    return man
+
+
+class _Restricted(pickle.Unpickler):
+    def __init__(self, data: bytes, role: str, path: Path):
+        super().__init__(io.BytesIO(data))
+        self.allowed = (*FLOOR, *PARTS[role][1])
+        self.role, self.path = role, path
+
+    def find_class(self, module: str, name: str) -> Any:
+        if module.split(".")[0] not in self.allowed:
+            raise CheckpointError(
+                f"checkpoint {self.path}: the {self.role} part names {module}.{name}; a "
+                f"{self.role} part may name only {', '.join(self.allowed)}"
+            )
+        return super().find_class(module, name)
+
+
+def read_part(directory: Path, role: str) -> tuple[Any, dict[str, Any]]:
+    """One core of the checkpoint (and the manifest): hash, allowed modules and type checked."""
+    if role not in PARTS:
+        raise CheckpointError(f"checkpoint part {role!r}: one of {', '.join(PARTS)}")
+    man = manifest(directory)
+    path = Path(directory) / f"{role}.pkl"
+    if role not in man["parts"]:
+        raise CheckpointError(f"checkpoint {directory}: holds no {role} part")
+    try:
+        blob = path.read_bytes()
+    except OSError as exc:
+        raise CheckpointError(f"checkpoint {path}: unreadable ({exc})") from None
+    if hashlib.sha256(blob).hexdigest() != man["parts"][role]:
+        raise CheckpointError(f"checkpoint {path}: its SHA-256 is not the manifest's (damaged)")
+    try:
+        obj = _Restricted(blob, role, path).load()
+    except CheckpointError:
+        raise
+    except Exception as exc:  # a pickle that does not load names its reason
+        raise CheckpointError(f"checkpoint {path}: does not load ({exc})") from None
+    if _type_name(obj) != PARTS[role][0]:
+        raise CheckpointError(f"checkpoint {path}: a {_type_name(obj)}, not a {PARTS[role][0]}")
+    return obj, man
