@@ -123,8 +123,10 @@ def run_bench(
             params["sim_node"].update(
                 pacing="realtime", rate=float(pacing[1]), deadline_policy=pacing[2]
             )
-            if "fsw_node" in params:
-                params["fsw_node"]["diagnostics"] = True
+            if "fsw_node" in params:  # a flight computer on its own clock
+                params["fsw_node"].update(
+                    diagnostics=True, own_clock=True, cycle=float(spec.cycle), rate=float(pacing[1])
+                )
         h.recorder(out, topics, custom)
         if live is not None:
             _start_live(h, *live)

@@ -17,8 +17,21 @@ fault/imu/increment, fault/radar/measurement and fault/sensors/discrete as they 
 (FlightSoftware.frame), once it holds every message the tick says was delivered; so a
 dropped, late, repeated or corrupted input reaches the core exactly as in process.
 
+With `own_clock` (a real-time run) it is a flight computer on its own clock: it takes
+inputs as they come (FlightSoftware.receive) and runs its frames on its own wall-clock
+timer, from whatever it holds then (FlightSoftware.frame: the newest IMU samples summed,
+the newest radar and discrete sample). The frame is slaved to the IMU's sample clock, as
+flight computers commonly are: it runs `frame_phase` of a period (cycle/rate s of wall
+time) after each new IMU sample arrives, stamped with that sample's cycle; with no new
+sample for a period it free-runs, one frame per period stamped with the next cycle and
+flown without one (the core reports the missing sample). A radar output that comes after
+the frame is stale in the next one (reported); a frame the node was a whole period late
+for is skipped, not made up. Nothing waits for anything: a sensor that dies, or a
+radar_node that is restarted, leaves the frames running.
+
 With `diagnostics` (a real-time run) it publishes its compute time per cycle (p50, p99,
-max) on /diagnostics every 20 cycles and at the end.
+max) and, on its own clock, its frame counts (frames, frames_without_new_imu,
+frames_skipped) on /diagnostics every 20 cycles and at the end.
 
 Parameters: the flight software's inputs (fsw_node.inputs: files.fsw), fault_bus,
 diagnostics, and the common ones (edl_ros.node). This process loads nothing of the truth
@@ -50,6 +63,10 @@ class FswNode(EdlNode):
             {
                 "fault_bus": (False, "read the inputs behind fault_node (fault plans)"),
                 "diagnostics": (False, "publish compute-time statistics on /diagnostics"),
+                "own_clock": (False, "real time: frames on this node's own timer (module doc)"),
+                "cycle": (0.05, "[s] own_clock: the frame period in sim time"),
+                "rate": (1.0, "own_clock: sim seconds per wall-clock second (the rig's pacing)"),
+                "frame_phase": (0.4, "own_clock: first frame this part of a period after IMU 1"),
             },
         )
         self.compute = timing.Stats()
@@ -70,6 +87,17 @@ class FswNode(EdlNode):
         self.last_cmd: Command | None = None
         self.done = False
         self.cycles = 0
+        self.own_clock = bool(self.params["own_clock"])
+        self.period = float(self.params["cycle"]) / float(self.params["rate"])
+        self.phase = float(self.params["frame_phase"])
+        if self.own_clock and (self.fault_bus or not self.period > 0 or not 0 <= self.phase < 1):
+            raise ValueError(
+                f"own_clock: needs a positive cycle/rate ({self.period:g} s), frame_phase in "
+                f"[0, 1) ({self.phase:g}) and no fault_bus"
+            )
+        self.frames = {"frames": 0, "frames_without_new_imu": 0, "frames_skipped": 0}
+        self._newest_imu: tuple[int, float] | None = None  # (cycle, t) of the newest received
+        self._imu_wall = 0.0  # monotonic time the newest IMU sample arrived
 
     def _on_status(self, s: Status) -> None:
         if s.state in (Status.FINISHED, Status.FAILED):
@@ -155,8 +183,48 @@ class FswNode(EdlNode):
         if self.p_diag is not None and self.cycles % 20 == 0:
             self._publish_timing(out.command.t)
 
+    def _on_own(self, kind: str):
+        def cb(m) -> None:
+            self.fsw.receive(kind, m)
+            if kind == "imu" and (self._newest_imu is None or m.cycle > self._newest_imu[0]):
+                self._newest_imu = (int(m.cycle), float(m.t))
+                self._imu_wall = time.monotonic()
+
+        return cb
+
+    def _run_own_clock(self) -> None:
+        """Frames on this node's own wall-clock timer (module doc)."""
+        used = None  # the newest IMU cycle a frame has used
+        last: tuple[int, float] | None = None  # the last frame's (k, t)
+        last_wall = 0.0
+        dt = float(self.params["cycle"])
+        while not self.done:
+            new = self._newest_imu
+            fresh = new is not None and (used is None or new[0] > used)
+            if new is None:
+                rclpy.spin_once(self, timeout_sec=0.05)
+                continue
+            due = self._imu_wall + self.phase * self.period if fresh else last_wall + self.period
+            now = time.monotonic()
+            if now < due:
+                rclpy.spin_once(self, timeout_sec=min(0.002, due - now))
+                continue
+            behind = int((now - due) // self.period)  # whole frames missed: not made up
+            self.frames["frames_skipped"] += behind
+            if fresh:
+                k, t = new
+                used = k
+            else:  # no new IMU sample for a period: the next cycle, from what it holds
+                k, t = last[0] + 1, last[1] + dt
+                self.frames["frames_without_new_imu"] += 1
+            self._run_cycle(k, lambda k=k, t=t: self.fsw.frame(k, t), t)
+            self.frames["frames"] += 1
+            last, last_wall = (k, t), max(due, now - self.period)
+
     def _publish_timing(self, t: float) -> None:
         vals = {"cycles": self.cycles, **self.compute.summary("compute")}
+        if self.own_clock:
+            vals.update(self.frames, frame_period_ms=self.period * 1e3)
         self.p_diag.publish(timing.diagnostics("fsw_node", t, vals, timing.OK, "running"))
 
     def run(self) -> int:
@@ -176,11 +244,20 @@ class FswNode(EdlNode):
             self.s_bus = [self.input_raw(FAULT_BUS[s], self._on_bus(s)) for s in FAULT_BUS]
             self.s_frame = self.input("fault/frame", self._on_frame)
             self.get_logger().info("running behind fault_node: one cycle per fault/frame tick")
+        elif self.own_clock:
+            self.s_imu = self.input("imu/increment", self._on_own("imu"))
+            self.s_radar = self.input("radar/measurement", self._on_own("radar"))
+            self.s_disc = self.input("sensors/discrete", self._on_own("discrete"))
+            self.get_logger().info(
+                f"running on its own clock: a frame every {self.period * 1e3:g} ms of wall time"
+            )
         else:
             self.s_imu = self.input("imu/increment", self._on_imu)
             self.s_radar = self.input("radar/measurement", self._on_radar)
             self.s_disc = self.input("sensors/discrete", self._on_disc)
             self.get_logger().info("running: one flight-software cycle per complete input set")
+        if self.own_clock:
+            self._run_own_clock()
         while not self.done:
             rclpy.spin_once(self, timeout_sec=0.1)
         if self.p_diag is not None and self.last_cmd is not None:

@@ -39,6 +39,10 @@ def test_realtime_timing_statistics_are_present_and_sane(realtime_drop):
     for k in ("late_commands", "overruns", "missing_commands"):
         assert 0 <= sim[k] < sim["cycles"] / 2, (k, sim[k])
     assert 0.0 < fsw["compute_p50_ms"] < budget and fsw["compute_n"] > 1500
+    # fsw_node on its own clock, slaved to the IMU's samples: most frames have a new one
+    # (under load a few do not: measured 5 % here beside a Monte Carlo)
+    assert fsw["frame_period_ms"] == pytest.approx(budget)
+    assert fsw["frames"] > 1500 and fsw["frames_without_new_imu"] < 0.25 * fsw["frames"]
 
 
 @pytest.mark.slow
