@@ -29,380 +29,82 @@ workers or the order in which cases finish (the wall time and the worker's name 
 `edl mc case` flies one case again from its recorded edits, in process or on the ROS 2
 bench, records its full bag (the bag's custom metadata says which case it is and holds the
 applied dispersions), computes the row from the bag and compares it with the recorded one.
+
+The code: this module (the campaign on Dask, the command line), edl_bench.mc_case (one
+case: the worker's function and the row's columns), edl_bench.mc_store (the campaign
+directory), edl_bench.mc_rerun (`edl mc case`), edl_bench.mc_report (the report).
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
-import hashlib
-import json
 import logging
-import math
 import os
-import shutil
-import socket
 import sys
 import time
 import traceback
 import uuid
-from functools import lru_cache
 from pathlib import Path
-from typing import Any
 
+from edl_bench import mc_case
+from edl_bench.mc_case import (
+    CASE_DIGITS,
+    RUN_ONLY,
+    STATUSES,
+    bag_custom_data,
+    case_figures,
+    case_name,
+    event_columns,
+    fly_case,
+    input_columns,
+    json_safe,
+    outcome,
+)
+from edl_bench.mc_rerun import compare_rows, rerun_case
+from edl_bench.mc_store import (
+    FORMAT,
+    CampaignError,
+    case_file,
+    changed_files,
+    load_manifest,
+    manifest_path,
+    merge,
+    new_manifest,
+    read_results,
+    read_rows,
+    write_manifest,
+    write_row,
+)
 from edl_bench.provenance import git_revision
-from edl_core.names import Ev, Source
 from edl_core.params import ParameterError
 from edl_core.seeds import case_seed
 
+__all__ = [  # the campaign's whole interface, from its three modules
+    "CASE_DIGITS",
+    "FORMAT",
+    "RUN_ONLY",
+    "STATUSES",
+    "CampaignError",
+    "bag_custom_data",
+    "case_figures",
+    "case_file",
+    "case_name",
+    "compare_rows",
+    "dask_client",
+    "event_columns",
+    "fly_case",
+    "input_columns",
+    "load_manifest",
+    "merge",
+    "outcome",
+    "read_results",
+    "read_rows",
+    "rerun_case",
+    "run_campaign",
+]
+
 REPO = Path(__file__).resolve().parent.parent
-FORMAT = 1
-CASE_DIGITS = 6
-# columns that differ between two flights of the same case (where and how fast it ran)
-RUN_ONLY = ("wall_time_s", "run_wall_time_s", "worker")
-STATUSES = ("ok", "violated", "incomplete", "failed")
-
-
-def case_name(i: int) -> str:
-    return f"case_{i:0{CASE_DIGITS}d}"
-
-
-def _sha256(path: Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
-
-
-def _clean(x: Any) -> Any:
-    """JSON-safe: NaN and infinities become null, numpy scalars plain numbers."""
-    if isinstance(x, dict):
-        return {str(k): _clean(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_clean(v) for v in x]
-    if hasattr(x, "item") and not isinstance(x, (str, bytes)):
-        x = x.item()
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
-
-
-# ------------------------------------------------------------------ one case's outcome
-def case_figures(data) -> dict[str, float]:
-    """Every figure of a case row, from the run's decoded data (a trace or a bag): the
-    paper's Table 3 and Table 1 quantities, the deploy conditions, the antenna rate while
-    the radar is on, where and how it landed (edl_bench.metrics)."""
-    import numpy as np
-
-    from edl_bench import metrics
-
-    f: dict[str, float] = {}
-    f.update(metrics.table3(data))
-    f.update(metrics.table1(data))
-    f.update(metrics.deploy_conditions(data))
-    f["max_rate_radar_on_dps"] = metrics.max_rate_with_radar_on(data)
-    tr = data.truth
-    if tr is not None and len(tr):
-        if np.any(np.isfinite(tr.chute_drag)):
-            f["peak_parachute_drag_n"] = float(np.nanmax(tr.chute_drag))
-        riser = tr.line_peak.get("riser")
-        if riser is not None and np.any(np.isfinite(riser)):
-            f["peak_riser_force_n"] = float(np.nanmax(riser))
-        sep = data.event(Ev.LANDER_SEPARATION, Source.SIM)
-        if sep is not None:
-            k = tr.index_of_cycle(sep.cycle)
-            f["separation_agl_m"] = float(tr.agl[k])
-            f["descent_speed_at_separation_mps"] = float(-tr.v_enu[k, 2])
-    td = data.touchdown
-    if td is not None:
-        f["touchdown_east_m"] = float(td.position_enu[0])
-        f["touchdown_north_m"] = float(td.position_enu[1])
-        f["touchdown_attitude_deg"] = math.degrees(td.attitude)
-        f["touchdown_rate_dps"] = math.degrees(td.rate)
-    return {k: float(v) for k, v in f.items()}
-
-
-def event_columns(data) -> dict[str, Any]:
-    """Time [s] and cycle of the first event of each name from each source."""
-    out: dict[str, Any] = {}
-    for src in (Source.SIM, Source.FSW):
-        for ev in Ev:
-            e = data.event(ev, src)
-            out[f"t_{src}_{ev}_s"] = None if e is None else float(e.t)
-            out[f"cycle_{src}_{ev}"] = None if e is None else int(e.cycle)
-    return out
-
-
-def outcome(data, result: dict, constraints) -> dict[str, Any]:
-    """The flown part of a case row: figures, events, constraints, status."""
-    figs = case_figures(data)
-    row: dict[str, Any] = {
-        "finish_reason": str(result.get("finish_reason", "")),
-        "sim_time_s": float(result.get("sim_time_s", math.nan)),
-        "cycles": int(result.get("cycles", -1)),
-        "landed": data.touchdown is not None,
-        "run_wall_time_s": float(result.get("wall_time_s", math.nan)),
-    }
-    row.update(figs)
-    row.update(event_columns(data))
-    row["events_json"] = json.dumps(
-        [[str(e.name), str(e.source), int(e.cycle), float(e.t)] for e in data.events]
-    )
-    violated = []
-    for c in constraints:
-        v, margin, status = c.check(figs)
-        row[f"value_{c.name}"] = v
-        row[f"margin_{c.name}"] = margin
-        row[f"status_{c.name}"] = status
-        if status == "violated":
-            violated.append(c.name)
-    row["violations"] = ",".join(violated)
-    if violated:
-        row["status"] = "violated"
-    elif data.touchdown is None:
-        row["status"] = "incomplete"
-    else:
-        row["status"] = "ok"
-    return row
-
-
-# ------------------------------------------------------------------ the worker's function
-@lru_cache(maxsize=8)
-def _scenario(path: str, mtime: float):
-    from edl_bench.scenario import load_scenario
-
-    return load_scenario(path)
-
-
-@lru_cache(maxsize=8)
-def _dispersions(path: str, mtime: float):
-    from edl_bench.dispersions import load_dispersions
-
-    return load_dispersions(path)
-
-
-@lru_cache(maxsize=8)
-def _constraints(path: str, mtime: float):
-    from edl_bench.constraints import load_constraints
-
-    return load_constraints(path)
-
-
-def _load(kind, path: str):
-    return kind(str(path), Path(path).stat().st_mtime)
-
-
-def input_columns(disp, applied) -> dict[str, Any]:
-    row: dict[str, Any] = {}
-    for r in disp.rows:
-        row[f"in_{r.name}"] = applied.draws.get(r.name)
-        row[f"applied_{r.name}"] = bool(applied.applied.get(r.name, False))
-    row["edits_json"] = json.dumps(_clean(applied.edits), sort_keys=True)
-    row["files_json"] = json.dumps(applied.files, sort_keys=True)
-    row["not_applied_json"] = json.dumps(applied.not_applied, sort_keys=True)
-    return row
-
-
-def bag_custom_data(job: dict, applied) -> dict[str, str]:
-    """The bag's custom metadata: which case of which campaign it is, and what it applied."""
-    return {
-        "edl_mc.case": str(job["case"]),
-        "edl_mc.campaign_seed": str(job["seed"]),
-        "edl_mc.run_seed": str(case_seed(job["seed"], job["case"])),
-        "edl_mc.scenario": str(job["scenario"]),
-        "edl_mc.dispersions": str(job["dispersions"]),
-        "edl_mc.applied": json.dumps(_clean(applied.record()), sort_keys=True),
-    }
-
-
-def fly_case(job: dict) -> dict[str, Any]:
-    """One case, start to row (runs on a Dask worker; never raises for the case's own
-    errors: they are the row's)."""
-    from edl_bench.bagdata import TraceSink
-    from edl_bench.inprocess import run_inprocess
-
-    t0 = time.perf_counter()
-    i, seed = int(job["case"]), int(job["seed"])
-    row: dict[str, Any] = {
-        "case": i,
-        "status": "failed",
-        "campaign_seed": seed,
-        "run_seed": case_seed(seed, i),
-        "worker": f"{socket.gethostname()}:{os.getpid()}",
-        "error": None,
-        "traceback": None,
-    }
-    try:
-        spec = _load(_scenario, job["scenario"])
-        disp = _load(_dispersions, job["dispersions"])
-        cons = _load(_constraints, job["constraints"])
-        row["scenario"] = spec.name
-        from edl_bench.dispersions import Applied
-
-        draws = disp.sample(seed, i)
-        row.update(input_columns(disp, Applied(draws, {}, {}, {}, {})))
-        applied = disp.apply(spec, draws, label=f"case {i} of seed {seed}")
-        row.update(input_columns(disp, applied))
-        bag = Path(job["bag_dir"]) if job.get("bag_dir") else None
-        if bag is not None:
-            shutil.rmtree(bag, ignore_errors=True)  # a partial bag of an interrupted run
-        trace = TraceSink()
-        res = run_inprocess(
-            applied.spec,
-            row["run_seed"],
-            bag,
-            custom_data=bag_custom_data(job, applied) if bag is not None else None,
-            trace=trace,
-            compression="zstd" if bag is not None else None,
-        )
-        row.update(outcome(trace.data(), res, cons))
-    except Exception as exc:  # noqa: BLE001 - a case's failure is recorded, not raised
-        row["status"] = "failed"
-        row["error"] = f"{type(exc).__name__}: {exc}"
-        row["traceback"] = traceback.format_exc()
-    row["wall_time_s"] = time.perf_counter() - t0
-    return _clean(row)
-
-
-# ------------------------------------------------------------------ the campaign directory
-class CampaignError(RuntimeError):
-    pass
-
-
-def manifest_path(out: Path) -> Path:
-    return Path(out) / "mc.json"
-
-
-def load_manifest(out: Path) -> dict:
-    p = manifest_path(out)
-    if not p.is_file():
-        raise CampaignError(f"{out}: no Monte Carlo campaign here (no mc.json)")
-    return json.loads(p.read_text())
-
-
-def _spec_files(scenario: Path) -> dict[str, str]:
-    """Every file a campaign's cases read, for the manifest's hashes: the scenario, the
-    scenarios it starts from (`base:`) and each parameter file it names."""
-    from edl_bench.scenario import load_scenario
-    from edl_core.params import read_yaml
-
-    spec = load_scenario(scenario)
-    out = {"scenario": str(spec.path)}
-    p: Path | None = spec.path
-    while p is not None:
-        raw = read_yaml(p)
-        base = raw.get("base") if isinstance(raw, dict) else None
-        p = (p.parent / base).resolve() if isinstance(base, str) else None
-        if p is not None:
-            out[f"base{len(out)}"] = str(p)
-    out.update({f"files.{r}": str(f) for r, f in spec.files.items()})
-    return out
-
-
-def new_manifest(
-    out: Path,
-    scenario: str,
-    seed: int,
-    cases: int,
-    dispersions: Path,
-    constraints: Path,
-    bags: bool,
-) -> dict:
-    from edl_bench.scenario import scenario_path
-
-    spath = scenario_path(scenario).resolve()
-    files = _spec_files(spath)
-    inputs = Path(out) / "inputs"
-    inputs.mkdir(parents=True, exist_ok=True)
-    shutil.copy2(dispersions, inputs / Path(dispersions).name)
-    shutil.copy2(constraints, inputs / Path(constraints).name)
-    return {
-        "format": FORMAT,
-        "scenario": str(spath),
-        "seed": int(seed),
-        "cases": int(cases),
-        "dispersions": str(Path(dispersions).resolve()),
-        "constraints": str(Path(constraints).resolve()),
-        "bags": bool(bags),
-        "files": files,
-        "sha256": {k: _sha256(Path(v)) for k, v in files.items()}
-        | {"dispersions": _sha256(dispersions), "constraints": _sha256(constraints)},
-        "git": git_revision(),
-        "created": time.strftime("%Y-%m-%d %H:%M:%S"),
-        "command": " ".join(["edl", *sys.argv[1:]]) if sys.argv else "",
-    }
-
-
-def changed_files(man: dict) -> list[str]:
-    """Files of the campaign whose content differs from when it started."""
-    paths = dict(man["files"]) | {
-        "dispersions": man["dispersions"],
-        "constraints": man["constraints"],
-    }
-    bad = []
-    for k, p in paths.items():
-        if not Path(p).is_file() or _sha256(Path(p)) != man["sha256"].get(k):
-            bad.append(f"{k} ({p})")
-    return bad
-
-
-def write_manifest(out: Path, man: dict) -> None:
-    tmp = manifest_path(out).with_suffix(".json.tmp")
-    tmp.write_text(json.dumps(man, indent=1) + "\n")
-    tmp.replace(manifest_path(out))
-
-
-def case_file(out: Path, i: int) -> Path:
-    return Path(out) / "cases" / f"{case_name(i)}.json"
-
-
-def write_row(out: Path, row: dict) -> Path:
-    """One case's row, atomically (a killed run never leaves half a row)."""
-    p = case_file(out, int(row["case"]))
-    p.parent.mkdir(parents=True, exist_ok=True)
-    tmp = p.with_name(f".{p.name}.{os.getpid()}.tmp")
-    tmp.write_text(json.dumps(_clean(row), sort_keys=True) + "\n")
-    tmp.replace(p)
-    return p
-
-
-def read_rows(out: Path) -> list[dict]:
-    rows = []
-    for p in sorted((Path(out) / "cases").glob("case_*.json")):
-        with contextlib.suppress(json.JSONDecodeError):
-            rows.append(json.loads(p.read_text()))
-    return sorted(rows, key=lambda r: int(r["case"]))
-
-
-def merge(out: Path) -> Path:
-    """cases/*.json -> results.parquet, one row per case in case order (pyarrow)."""
-    import pyarrow as pa
-    import pyarrow.parquet as pq
-
-    rows = read_rows(out)
-    keys: dict[str, None] = {}
-    for r in rows:
-        keys.update(dict.fromkeys(r))
-    cols = {}
-    for k in keys:
-        vals = [r.get(k) for r in rows]
-        if any(isinstance(v, float) for v in vals):
-            vals = [None if v is None else float(v) for v in vals]
-        cols[k] = pa.array(vals)
-    table = pa.table(cols)
-    path = Path(out) / "results.parquet"
-    tmp = path.with_suffix(".parquet.tmp")
-    pq.write_table(table, tmp)
-    tmp.replace(path)
-    return path
-
-
-def read_results(out: Path):
-    """results.parquet as a pyarrow Table (merged first if the rows are newer)."""
-    import pyarrow.parquet as pq
-
-    path = Path(out) / "results.parquet"
-    rows = list((Path(out) / "cases").glob("case_*.json"))
-    if not path.is_file() or any(p.stat().st_mtime > path.stat().st_mtime for p in rows):
-        merge(out)
-    return pq.read_table(path)
 
 
 # ------------------------------------------------------------------ running on Dask
@@ -479,7 +181,7 @@ class _Bar:
 
 def _failed_row(i: int, seed: int, exc: BaseException) -> dict:
     """A case whose task itself failed on the cluster (its worker died, say)."""
-    return _clean(
+    return json_safe(
         {
             "case": i,
             "status": "failed",
@@ -636,122 +338,8 @@ def run_campaign(
 def _not_applied(disp, man: dict, seed: int, i: int) -> dict[str, str]:
     """The rows case i's scenario cannot take (the same for every case unless a file choice
     brings a file that has a key the others lack)."""
-    spec = _load(_scenario, man["scenario"])
+    spec = mc_case.scenario(man["scenario"])
     return disp.apply(spec, disp.sample(seed, i), label="check").not_applied
-
-
-# ------------------------------------------------------------------ one case again
-def rerun_case(
-    out: Path,
-    i: int,
-    mode: str = "inprocess",
-    dest: Path | None = None,
-    timeout: float = 30.0,
-    log=print,
-) -> dict:
-    """Fly case i of the campaign in `out` again, alone, with its full bag; compare the row
-    computed from the bag with the recorded one. Returns the comparison."""
-    from edl_bench.bagdata import read_run
-    from edl_bench.summary import write_summary
-
-    man = load_manifest(out)
-    seed = int(man["seed"])
-    disp = _dispersions(man["dispersions"], Path(man["dispersions"]).stat().st_mtime)
-    cons = _constraints(man["constraints"], Path(man["constraints"]).stat().st_mtime)
-    spec0 = _load(_scenario, man["scenario"])
-    p = case_file(out, i)
-    recorded = json.loads(p.read_text()) if p.is_file() else None
-    label = f"case {i} of seed {seed}"
-    applied = disp.apply(spec0, disp.sample(seed, i), label=label)
-    notes = []
-    if changed_files(man):
-        notes.append("files changed since the campaign: " + ", ".join(changed_files(man)))
-    if recorded is not None and recorded.get("edits_json") is not None:
-        rec_edits = json.loads(recorded["edits_json"])
-        rec_files = json.loads(recorded["files_json"])
-        if rec_edits != _clean(applied.edits) or rec_files != applied.files:
-            notes.append(
-                "the dispersions drawn now differ from the recorded ones: flying the recorded edits"
-            )
-            spec = spec0.with_files(rec_files) if rec_files else spec0
-            applied.edits, applied.files = rec_edits, rec_files
-            applied.spec = spec.with_edits(rec_edits, label) if rec_edits else spec
-            from edl_bench.uplink import with_case_uplink
-
-            applied.spec = with_case_uplink(applied.spec, label)
-    dest = Path(dest) if dest else Path(out) / "rerun" / f"{case_name(i)}_{mode}"
-    if dest.exists() and any(dest.iterdir()):
-        dest = dest.with_name(f"{dest.name}_{time.strftime('%Y%m%d-%H%M%S')}")
-    dest.mkdir(parents=True, exist_ok=True)
-    job = {"case": i, "seed": seed, "scenario": man["scenario"], "dispersions": man["dispersions"]}
-    custom = bag_custom_data(job, applied)
-    run_seed = case_seed(seed, i)
-    t0 = time.perf_counter()
-    if mode == "bench":
-        from edl_bench.launcher import run_bench
-
-        res = run_bench(applied.spec, run_seed, dest, timeout=timeout, custom=custom)
-    else:
-        from edl_bench.inprocess import run_inprocess
-
-        res = run_inprocess(applied.spec, run_seed, dest, custom_data=custom)
-    data = read_run(dest)
-    row = {"case": i, "campaign_seed": seed, "run_seed": run_seed, "scenario": spec0.name}
-    row.update(input_columns(disp, applied))
-    row.update(outcome(data, res, cons))
-    row = _clean(row)
-    write_summary(
-        dest,
-        dest,
-        applied.spec.name,
-        mode,
-        run_seed,
-        {"wall_time_s": time.perf_counter() - t0},
-        data=data,
-    )
-    cmp = compare_rows(recorded, row) if recorded is not None else {"recorded": False}
-    cmp.update(case=i, mode=mode, bag=str(dest), notes=notes)
-    (dest / "comparison.json").write_text(json.dumps(cmp, indent=1) + "\n")
-    (dest / "row.json").write_text(json.dumps(row, sort_keys=True, indent=1) + "\n")
-    return cmp
-
-
-def compare_rows(recorded: dict, row: dict) -> dict:
-    """Where a re-flown row differs from the recorded one (run-only columns aside): events
-    (name, source, cycle, time) and every figure, exactly."""
-    if recorded.get("status") == "failed":
-        return {
-            "recorded": True,
-            "same": False,
-            "differences": ["the recorded case failed: " + str(recorded.get("error"))],
-        }
-    diffs = []
-    ev_a, ev_b = json.loads(recorded["events_json"]), json.loads(row["events_json"])
-    if ev_a != ev_b:
-        diffs.append(
-            f"events: recorded {len(ev_a)}, now {len(ev_b)}; first difference "
-            + str(
-                next(
-                    ((a, b) for a, b in zip(ev_a, ev_b, strict=False) if a != b),
-                    (ev_a[len(ev_b) :] or ev_b[len(ev_a) :])[:1],
-                )
-            )
-        )
-    keys = (set(recorded) | set(row)) - set(RUN_ONLY) - {"traceback", "events_json"}
-    n_equal = 0
-    for k in sorted(keys):
-        a, b = recorded.get(k), row.get(k)
-        if a == b:
-            n_equal += 1
-        else:
-            diffs.append(f"{k}: recorded {a!r}, now {b!r}")
-    return {
-        "recorded": True,
-        "same": not diffs,
-        "equal_columns": n_equal,
-        "events": len(ev_b),
-        "differences": diffs,
-    }
 
 
 # ------------------------------------------------------------------ command line
@@ -759,7 +347,9 @@ def cmd_mc(args: argparse.Namespace) -> int:
     sub = getattr(args, "mc_cmd", None)
     try:
         if sub == "case":
-            return _cmd_case(args)
+            from edl_bench.mc_rerun import cmd_case
+
+            return cmd_case(args)
         if sub == "report":
             from edl_bench.mc_report import write_report
 
@@ -790,33 +380,6 @@ def cmd_mc(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         return 130
     return 0 if res["missing"] == 0 else 1
-
-
-def _cmd_case(args: argparse.Namespace) -> int:
-    cmp = rerun_case(
-        Path(args.dir),
-        int(args.case),
-        args.mode,
-        Path(args.out) if args.out else None,
-        args.timeout,
-    )
-    for note in cmp.get("notes", []):
-        print(f"edl mc case: note: {note}")
-    print(f"edl mc case: bag {cmp['bag']}")
-    if not cmp.get("recorded"):
-        print("edl mc case: no recorded row to compare with")
-        return 0
-    if cmp["same"]:
-        print(
-            f"edl mc case: {args.mode} run equals the recorded row: the same "
-            f"{cmp['events']} events at the same cycles, {cmp['equal_columns']} columns "
-            "equal"
-        )
-        return 0
-    print(f"edl mc case: {args.mode} run differs from the recorded row:")
-    for d in cmp["differences"][:40]:
-        print(f"  {d}")
-    return 1
 
 
 def add_parser(sub) -> None:
