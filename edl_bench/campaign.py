@@ -1,5 +1,6 @@
 """`edl faults`: a fault campaign, every plan of config/faults (or those named) flown in
-process, lock-step, in parallel where cores allow, with one table of outcomes.
+process, lock-step, in parallel where cores allow, with one table of outcomes (a plan of
+process faults flies on the bench in real time at x1: they need both).
 
     edl faults [PLAN ...] [--out docs/faults] [--bags DIR] [--jobs N] [--seed N]
 
@@ -43,9 +44,19 @@ def fly(plan_file: str, bags: str, seed: int) -> dict:
             if f.is_file():
                 f.unlink()
     out.mkdir(parents=True, exist_ok=True)
-    res = run_inprocess(spec, seed, out, plan=plan)
+    if plan.process_only:  # process faults: on the bench, in real time (x1)
+        from edl_bench.cli import add_timing
+        from edl_bench.launcher import run_bench
+
+        mode = "bench"
+        res = run_bench(spec, seed, out, plan=plan, pacing=("realtime", 1.0, "count"))
+    else:
+        mode = "inprocess"
+        res = run_inprocess(spec, seed, out, plan=plan)
     extra = {"run_wall_time_s": res["wall_time_s"]}
-    summary = write_summary(out, out, spec.name, "inprocess", seed, extra, data=read_run(out))
+    summary = write_summary(out, out, spec.name, mode, seed, extra, data=read_run(out))
+    if mode == "bench":
+        summary = add_timing(out, summary)
     return add_faults(out, summary, plan, res["finish_reason"])
 
 
@@ -60,7 +71,8 @@ def table(rows: list[dict], command: str, seed: int) -> str:
         "",
         f"Made by `{command}` (in process, lock-step, seed {seed}; the same plans fly on the",
         "bench with `edl run --faults PLAN`, and a bench test holds the two equal byte for",
-        f"byte). {ok} of {len(rows)} plans met every expected outcome. A failed expectation",
+        "byte; a plan of process faults flies on the bench in real time at x1, as it must).",
+        f"{ok} of {len(rows)} plans met every expected outcome. A failed expectation",
         "is a finding about the flight software (or the plan), not a broken run. The drop has",
         "no descent engines: its lander falls freely from separation, hence its touchdown",
         "speeds.",
@@ -90,7 +102,8 @@ def table(rows: list[dict], command: str, seed: int) -> str:
             f"{_fmt(fig.get('touchdown_horizontal_speed_mps'))}"
         )
         verdict = "pass" if fr["passed"] else "**FAIL**"
-        lines.append(f"| {fr['plan']} | {r['scenario']} | {faults} | {exp} | {td} | {verdict} |")
+        where = r["scenario"] + (" (bench, real time x1)" if r.get("mode") == "bench" else "")
+        lines.append(f"| {fr['plan']} | {where} | {faults} | {exp} | {td} | {verdict} |")
     lines += ["", "## Expected outcomes and evidence", ""]
     for r in rows:
         fr = r["faults"]

@@ -76,10 +76,18 @@ def cmd_run(args: argparse.Namespace) -> int:
         plan = _plan(args.faults or sc.faults, sc)
         if plan is not None and (when or start is not None):
             raise DdsError("--faults: not with --checkpoint-at or --from (not yet)")
-        if args.pacing == "realtime" and (args.mode != "bench" or plan is not None):
+        procs = plan is not None and plan.process_only
+        if args.pacing == "realtime" and (args.mode != "bench" or (plan is not None and not procs)):
             raise DdsError(
-                "--pacing realtime: on the bench only (--mode bench), without a fault plan"
+                "--pacing realtime: on the bench only (--mode bench), without a fault plan "
+                "of bus faults (a plan of process faults only flies in real time)"
             )
+        if plan is not None and any(f.cls == "process" for f in plan.faults):
+            if not procs or args.mode != "bench" or args.pacing != "realtime":
+                raise DdsError(
+                    f"fault plan {plan.name}: process faults fly on the bench in real time "
+                    "(--mode bench --pacing realtime), in a plan of process faults only"
+                )
         if args.rate <= 0.0:
             raise DdsError(f"--rate {args.rate:g}: must be positive (sim s per wall s)")
     except (ParameterError, DdsError, ckpts.CheckpointError) as exc:

@@ -81,10 +81,12 @@ def bench_env(domain_id: int, profile: Path = LOOPBACK_PROFILE) -> dict[str, str
 
 
 class Proc:
-    def __init__(self, name: str, cmd: list[str], env: dict[str, str], log_dir: Path):
+    def __init__(
+        self, name: str, cmd: list[str], env: dict[str, str], log_dir: Path, log_name: str = ""
+    ):
         self.name = name
         self.cmd = cmd
-        self.log_path = log_dir / f"{name}.log"
+        self.log_path = log_dir / f"{log_name or name}.log"
         self.log = open(self.log_path, "w")  # noqa: SIM115 - closed in stop()
         self.p = subprocess.Popen(
             cmd,
@@ -190,6 +192,8 @@ class Harness:
         self.log_dir = self.out / "logs"
         self.log_dir.mkdir(parents=True, exist_ok=True)
         self.procs: dict[str, Proc] = {}
+        self.killed: list[Proc] = []  # processes a process fault killed (kill)
+        self.restarts: dict[str, int] = {}
         self._shm: set[str] = set()  # segments and ports whose locks our processes held
         self._shm_sampled = 0.0
         shm.remove_stale(shm.domain_files(self.domain_id))  # a crashed lessee's ports
@@ -212,10 +216,23 @@ class Harness:
     def params_file(self, name: str, params: dict[str, Any]) -> Path:
         return self.write(f"{name}.params.yaml", params_yaml(params))
 
-    def start(self, name: str, cmd: list[str]) -> Proc:
-        p = Proc(name, cmd, self.env, self.log_dir)
+    def start(self, name: str, cmd: list[str], log_name: str = "") -> Proc:
+        p = Proc(name, cmd, self.env, self.log_dir, log_name)
         self.procs[name] = p
         return p
+
+    def kill(self, name: str) -> None:
+        """A process fault: SIGKILL the process (its death is then no error of the run)."""
+        p = self.procs.pop(name)
+        self.sample_shm()
+        p.stop(signal.SIGKILL, timeout=5.0)
+        self.killed.append(p)
+
+    def restart(self, name: str) -> Proc:
+        """Start a killed process again with its command (its log: NAME.restartN.log)."""
+        old = next(p for p in reversed(self.killed) if p.name == name)
+        n = self.restarts[name] = self.restarts.get(name, 0) + 1
+        return self.start(name, old.cmd, log_name=f"{name}.restart{n}")
 
     def node(self, exe: str, params: dict[str, Any]) -> Proc:
         return self.start(exe, node_command(exe, self.params_file(exe, params)))
@@ -228,12 +245,15 @@ class Harness:
     def module(self, name: str, module: str, args: list[str]) -> Proc:
         return self.start(name, [str(BIN / "python"), "-m", module, *args, *ros_args(name)])
 
-    def watch(self, main: str, limit_s: float) -> None:
+    def watch(self, main: str, limit_s: float, poll=None) -> None:
         """Until `main` exits 0: raise BenchError if any process exits non-zero first (or
-        `main` does, or the time limit passes)."""
+        `main` does, or the time limit passes); `poll()` is called on every round (the
+        process faults act there)."""
         t0 = time.monotonic()
         while True:
             self.sample_shm(period_s=1.0)
+            if poll is not None:
+                poll()
             for name, p in self.procs.items():
                 rc = p.poll()
                 if rc is None or rc == 0:

@@ -21,12 +21,18 @@ From a checkpoint (`checkpoint`, edl_bench.checkpoints) every node gets its dire
 the `checkpoint` parameter and loads its own part only (fsw_node the flight software's);
 the run starts at the checkpoint's cycle, in lock-step or in real time.
 
+With a plan of process faults (real time only), the process-fault watcher
+(fault_node.process_node) follows the cycles and the events and writes its requests; the
+harness kills the node (SIGKILL) at each fault's onset and starts it again at its end, and
+the watch loop counts neither as a failure.
+
 With a live view (`live`), the live bridge (edl_ros.live_bridge) starts before the nodes,
 and every node waits for one reader more (the bridge) before its first cycle.
 """
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 from edl_bench.dds import DdsOptIn
@@ -115,10 +121,17 @@ def run_bench(
         params["sim_node"]["result_file"] = str(result_file)
         if spec.commander == "scripted":  # no flight software reads the radar
             params["radar_node"]["min_subscribers"] = 1  # the recorder is its only reader
-        topics = TOPICS if plan is None else (*TOPICS, *FAULT_TOPICS)
+        procs = plan is not None and plan.process_only  # process faults: real time only
+        fault_topics = FAULT_TOPICS[:1] if procs else FAULT_TOPICS  # [:1]: fault/records
+        topics = TOPICS if plan is None else (*TOPICS, *fault_topics)
+        if procs and pacing[0] != "realtime":
+            raise BenchError(
+                f"fault plan {plan.name}: process faults fly in real time (--pacing realtime): "
+                "in lock-step the sim waits for the killed node's answer"
+            )
         if pacing[0] == "realtime":
-            if plan is not None:
-                raise BenchError("a fault plan flies in lock-step only (for now)")
+            if plan is not None and not procs:
+                raise BenchError("a fault plan of bus faults flies in lock-step only (for now)")
             topics = (*topics, *TIMING_TOPICS)
             params["sim_node"].update(
                 pacing="realtime", rate=float(pacing[1]), deadline_policy=pacing[2]
@@ -133,7 +146,11 @@ def run_bench(
             for p in params.values():  # one reader more: the bridge
                 p["min_subscribers"] = int(p.get("min_subscribers", 2)) + 1
         nodes = bench_nodes(spec)
-        if plan is not None:
+        poll = None
+        if procs:
+            poll = _process_faults(h, plan, params["fsw_node"], spec)
+            nodes = (*nodes, "process_faults")
+        elif plan is not None:
             params["fsw_node"]["fault_bus"] = True
             params["radar_node"]["fault_bus"] = True
             params["sim_node"]["command_topic"] = "fault/command"
@@ -148,10 +165,11 @@ def run_bench(
             h.start("fault_node", cmd)
             nodes = (*nodes, "fault_node")
         for n in nodes:
-            if n != "fault_node":
+            if n not in ("fault_node", "process_faults"):
                 h.node(n, params[n])
         try:
-            h.watch("sim_node", limit_s=max(600.0, 20 * timeout) + spec.truth.max_time * 2)
+            limit = max(600.0, 20 * timeout) + spec.truth.max_time * 2
+            h.watch("sim_node", limit_s=limit, poll=poll)
         except BenchError:
             res = read_json(result_file)
             if res.get("finish_reason") not in ("stalled", "deadline"):
@@ -161,6 +179,39 @@ def run_bench(
         res = read_json(result_file)
         h.wait_exit([n for n in nodes if n != "sim_node"])
     return res
+
+
+def _process_faults(h: Harness, plan: FaultPlan, fsw: dict, spec: RunSpec):
+    """Start the process-fault watcher (fault_node.process_node); returns the harness's
+    poll, which kills and restarts the nodes as its request lines say."""
+    requests = h.work / "process_faults.jsonl"
+    requests.touch()
+    pf = h.params_file(
+        "process_faults",
+        {
+            **{k: fsw[k] for k in ("seed", "clock_epoch", "edits_file", "discovery_timeout")},
+            "plan_file": str(plan.path),
+            "cycle": float(spec.cycle),
+            "request_file": str(requests),
+        },
+    )
+    cmd = [str(h_bin()), "-m", "fault_node.process_node", *ros_args(), "--params-file", str(pf)]
+    h.start("process_faults", cmd)
+    done = [0]
+
+    def poll() -> None:
+        lines = requests.read_text().splitlines()
+        for line in lines[done[0] :]:
+            if not line.endswith("}"):
+                break  # a line still being written: next round
+            r = json.loads(line)
+            if r["state"] == "on" and r["node"] in h.procs:
+                h.kill(r["node"])
+            elif r["state"] == "off" and r["node"] not in h.procs:
+                h.restart(r["node"])
+            done[0] += 1
+
+    return poll
 
 
 def _start_live(h: Harness, port: int, wait_s: float) -> None:

@@ -109,8 +109,8 @@ class Injector:
                 n = None if f.duration is None else math.ceil(f.duration / self.dt - 1e-9)
                 self._end[f.name] = k + n if n is not None else -1
             on = f.name in self._onset and (self._end[f.name] < 0 or k < self._end[f.name])
-            if on and f.where == "radar":
-                self.counts[f.name] += 1  # a fault of the radar model: cycles it acted in
+            if on and f.where in ("radar", "process"):
+                self.counts[f.name] += 1  # the radar model's or a process's: cycles active
             if on != was:
                 self._active[f.name] = on
                 self._record(f, k, t, on)
@@ -131,6 +131,14 @@ class Injector:
         self._records.append(
             Event(f"{f.name}:{'on' if on else 'off'}", SOURCE, k, t, json.dumps(body))
         )
+
+    def tick(self, k: int, t: float) -> list[Event]:
+        """Evaluate the faults for cycle k at time t on their own (a process-fault watcher,
+        fault_node.process_node, which sees the clock but no bus); the records since the
+        last call."""
+        self.started = True
+        self._evaluate(k, t)
+        return self.take_records()
 
     def active(self, name: str) -> bool:
         return self._active[name]

@@ -27,7 +27,10 @@ process: an event of cycle e acts from cycle e + 2 (fault_node.injector.EVENT_LA
 Classes and kinds (KINDS): message faults on one FSW sensor topic (`topic`:
 imu/increment, radar/measurement or sensors/discrete); sensor faults (the IMU's and the
 leg switches' act on their messages, the radar's in the radar model); actuator faults on
-the command between the flight software and the vehicle. Expected outcomes (`expect`)
+the command between the flight software and the vehicle; process faults (`process_kill`,
+params {node: radar_node}) kill a node's process at the onset and start it again after
+`duration`, on the bench in real time only (in lock-step the sim would wait for the dead
+node's answer: fault_node.process_node). Expected outcomes (`expect`)
 are checked against the recorded run (edl_bench.faults) and written to the summary as
 pass or fail with the evidence.
 """
@@ -49,6 +52,10 @@ SENSOR_TOPICS = {
     "sensors/discrete": "discrete",
 }
 _P = {"min": 0.0, "min_exclusive": True}
+# nodes a process fault may kill: the radar restarts from its parameters as a powered-up
+# radar does; a flight computer's restart mid-descent needs its warm-restart state, which
+# the flight software does not model yet, so fsw_node is not among them
+PROCESS_NODES = ("radar_node",)
 
 
 @dataclass(frozen=True)
@@ -122,8 +129,11 @@ KINDS: dict[str, Kind] = {
     "engine_stuck_at": Kind(
         "actuator", "command", {"engines": Opt((list, str)), "duty": Qty("-", min=0.0, max=1.0)}
     ),
+    # process faults (bench, real time): the node's process killed (SIGKILL) at the onset
+    # and started again, fresh from its parameters, after `duration` (none: not restarted)
+    "process_kill": Kind("process", "process", {"node": Opt(str, choices=PROCESS_NODES)}),
 }
-CLASSES = ("message", "sensor", "actuator")
+CLASSES = ("message", "sensor", "actuator", "process")
 
 # figure name suffix -> unit of the figure (summary.json names carry their unit)
 FIGURE_UNITS = {"_mps": "m/s", "_dps": "deg/s", "_deg": "deg", "_m": "m", "_s": "s", "_n": "N"}
@@ -198,6 +208,11 @@ class FaultPlan:
     @property
     def classes(self) -> list[str]:
         return sorted({f.cls for f in self.faults}, key=CLASSES.index)
+
+    @property
+    def process_only(self) -> bool:
+        """Only process faults (a plan for the bench in real time)."""
+        return bool(self.faults) and all(f.cls == "process" for f in self.faults)
 
     def needs(self, where: str) -> bool:
         return any(f.where == where for f in self.faults)

@@ -1,0 +1,78 @@
+"""Process faults (fault_node.process_node, the harness): radar_node's process killed
+mid-descent and started again, on the bench in real time. fsw_node, on its own clock,
+flies on without it and reports the missing radar; the restarted radar measures again
+and the separation still comes at a valid radar altitude. The fault is in the bag with
+its times. A process fault in lock-step or in process is refused before anything runs."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from _bench import run_edl, summary
+
+from edl_bench.faults import fault_records
+from edl_ros import convert
+from edl_ros.bag import read_messages
+from edl_ros.topics import by_name
+
+RATE = 2.0
+PLAN = "drop_radar_node_restart"
+KILL_T, DOWN_S, DT = 40.0, 5.0, 0.05  # the plan's onset and duration [s], the cycle
+
+
+def _cycles(bag, name: str) -> list[int]:
+    t = by_name(name)
+    msgs = read_messages(bag, [t.full], decode=False)
+    return [int(convert.decode(t.type, m.data).cycle) for m in msgs]
+
+
+@pytest.fixture(scope="module")
+def restarted(tmp_path_factory):
+    out = tmp_path_factory.mktemp("proc") / "run"
+    res = run_edl(["run", "--scenario", "drop", "--faults", PLAN, "--pacing", "realtime",
+                   "--rate", str(RATE), "--out", str(out), "--no-report"])  # fmt: skip
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
+    return out
+
+
+@pytest.mark.slow
+def test_the_plan_s_expectations_hold_and_the_fault_is_recorded(restarted):
+    f = summary(restarted)["faults"]
+    assert f["passed"], json.dumps(f["expectations"], indent=1)
+    recs = {r.name: r for r in fault_records(restarted)}
+    assert recs["radar_kill:on"].t == pytest.approx(KILL_T, abs=DT / 2)
+    assert recs["radar_kill:off"].t == pytest.approx(KILL_T + DOWN_S, abs=DT / 2)
+    body = json.loads(recs["radar_kill:on"].reason)
+    assert body["kind"] == "process_kill" and body["params"] == {"node": "radar_node"}
+
+
+@pytest.mark.slow
+def test_the_radar_is_gone_while_killed_and_measures_again(restarted):
+    ks = _cycles(restarted, "radar/measurement")
+    gaps = [(a, b) for a, b in zip(ks, ks[1:], strict=False) if b - a > 5]
+    assert len(gaps) == 1, gaps
+    first_missing, back = gaps[0][0] + 1, gaps[0][1]
+    assert abs(first_missing - KILL_T / DT) <= 3  # killed at the onset (a cycle or two of queue)
+    assert back - first_missing >= DOWN_S / DT  # down for the plan's duration at least
+    assert (restarted / "logs/radar_node.restart1.log").read_text().count("running") >= 1
+
+
+@pytest.mark.slow
+def test_the_flight_software_flies_on_through_the_outage(restarted):
+    """On its own clock fsw_node keeps commanding while no radar output comes."""
+    ks = set(_cycles(restarted, "fsw/command"))
+    gap = range(int(KILL_T / DT) + 5, int((KILL_T + DOWN_S) / DT))
+    assert sum(1 for k in gap if k in ks) >= 0.8 * len(gap)
+    t = summary(restarted)["timing"]["fsw_node"]
+    assert t["frames"] >= 0.9 * t["cycles"] and t["frames"] > 1400
+
+
+@pytest.mark.parametrize("how", [["--mode", "inprocess"], ["--mode", "bench"]])
+def test_a_process_fault_in_lockstep_or_in_process_is_refused(tmp_path, how):
+    res = run_edl(
+        ["run", "--scenario", "drop", "--faults", PLAN, "--out", str(tmp_path / "o"), *how]
+    )
+    assert res.returncode == 2
+    assert "process faults fly on the bench in real time" in res.stderr
+    assert not (tmp_path / "o").exists()
