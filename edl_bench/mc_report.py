@@ -19,30 +19,36 @@ From DIR/results.parquet (edl_bench/mc.py) alone:
   (scipy.stats.spearmanr) of every drawn input with it, the strongest first;
 - the dispersions: each row's distribution and target, how often it was applied, and a
   warning for every row the scenario could not take.
+
+The statistics are in edl_bench.mc_stats, the figures in edl_bench.mc_plots; this module
+holds the paper's figures to compare with and writes the page.
 """
 
 from __future__ import annotations
 
 import json
 import math
-import warnings
 from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from scipy import stats  # noqa: E402
 
+from edl_bench import mc_plots  # noqa: E402
+from edl_bench.mc_stats import (  # noqa: E402
+    HIGH_P,
+    LOW_P,
+    columns,
+    finite,
+    num,
+    proportion_ci,
+    spearman,
+    three_numbers,
+)
 from edl_bench.metrics import PAPER_TABLE3, TABLE3_LABELS  # noqa: E402
 from edl_core.names import Ev  # noqa: E402
 
-LOW_P, HIGH_P = 1.0, 99.0  # percentiles of "99 % low" and "99 % high" (see the module doc)
-CONFIDENCE = 0.95
-BOOTSTRAP_RESAMPLES = 2000
-BOOTSTRAP_SEED = 20080525  # fixed: the same results give the same report
-DPI = 100
 # The paper's violations (sec. VI.D), 2000 cases
 PAPER_VIOLATIONS = {
     "touchdown_horizontal_speed": 3,
@@ -128,113 +134,6 @@ MISS_WHY = {
 }
 
 
-def finite(x) -> np.ndarray:
-    a = np.asarray(x, dtype=float)
-    return a[np.isfinite(a)]
-
-
-def mean_ci(x, confidence: float = CONFIDENCE) -> tuple[float, float]:
-    """Bootstrap (BCa) interval of the mean; nan for fewer than 3 values or no spread."""
-    x = finite(x)
-    if len(x) < 3 or np.ptp(x) == 0.0:
-        return math.nan, math.nan
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        res = stats.bootstrap(
-            (x,),
-            np.mean,
-            confidence_level=confidence,
-            n_resamples=BOOTSTRAP_RESAMPLES,
-            method="BCa",
-            rng=np.random.default_rng(BOOTSTRAP_SEED),
-        )
-    ci = res.confidence_interval
-    return float(ci.low), float(ci.high)
-
-
-def quantile_ci(x, p: float, confidence: float = CONFIDENCE) -> tuple[float, float]:
-    """Distribution-free interval of the p-th percentile from the order statistics (nan
-    where too few cases bound it: below about 300 cases for the 1st and 99th)."""
-    x = finite(x)
-    if len(x) < 2:
-        return math.nan, math.nan
-    res = stats.quantile_test(x, q=float(np.percentile(x, p)), p=p / 100.0)
-    ci = res.confidence_interval(confidence_level=confidence)
-    lo, hi = float(ci.low), float(ci.high)
-    return (lo if math.isfinite(lo) else math.nan), (hi if math.isfinite(hi) else math.nan)
-
-
-def proportion_ci(k: int, n: int, confidence: float = CONFIDENCE) -> tuple[float, float]:
-    """Clopper-Pearson (exact) interval of a proportion k/n."""
-    if n <= 0:
-        return math.nan, math.nan
-    ci = stats.binomtest(int(k), int(n)).proportion_ci(confidence, method="exact")
-    return float(ci.low), float(ci.high)
-
-
-def three_numbers(x) -> dict[str, float]:
-    """99 % low, mean, 99 % high (see LOW_P, HIGH_P) with their intervals, and n."""
-    x = finite(x)
-    nan = math.nan
-    if not len(x):
-        return {
-            "n": 0,
-            "low": nan,
-            "mean": nan,
-            "high": nan,
-            "low_ci": (nan, nan),
-            "mean_ci": (nan, nan),
-            "high_ci": (nan, nan),
-        }
-    return {
-        "n": len(x),
-        "low": float(np.percentile(x, LOW_P)),
-        "mean": float(np.mean(x)),
-        "high": float(np.percentile(x, HIGH_P)),
-        "low_ci": quantile_ci(x, LOW_P),
-        "mean_ci": mean_ci(x),
-        "high_ci": quantile_ci(x, HIGH_P),
-    }
-
-
-def spearman(inputs: dict[str, np.ndarray], y) -> list[tuple[str, float, float, int]]:
-    """(input, rho, p-value, n) of every input with a spread against y, |rho| first."""
-    y = np.asarray(y, float)
-    out = []
-    for name, x in inputs.items():
-        m = np.isfinite(x) & np.isfinite(y)
-        if m.sum() < 3 or np.ptp(x[m]) == 0.0 or np.ptp(y[m]) == 0.0:
-            continue
-        res = stats.spearmanr(x[m], y[m])
-        out.append((name, float(res.statistic), float(res.pvalue), int(m.sum())))
-    return sorted(out, key=lambda t: -abs(t[1]))
-
-
-def ellipse(east, north, prob: float = 0.99) -> tuple[np.ndarray, np.ndarray, dict] | None:
-    """The `prob` dispersion ellipse of points (normal fit: mean and covariance, radius
-    from the chi-square quantile with 2 degrees of freedom); (x, y, axes) or None."""
-    e, n = np.asarray(east, float), np.asarray(north, float)
-    m = np.isfinite(e) & np.isfinite(n)
-    if m.sum() < 3:
-        return None
-    P = np.vstack([e[m], n[m]])
-    mu, C = P.mean(axis=1), np.cov(P)
-    w, V = np.linalg.eigh(C)
-    w = np.clip(w, 0.0, None)
-    k = math.sqrt(stats.chi2.ppf(prob, 2))
-    th = np.linspace(0.0, 2 * math.pi, 181)
-    pts = mu[:, None] + V @ (k * np.sqrt(w)[:, None] * np.vstack([np.cos(th), np.sin(th)]))
-    major = V[:, 1]
-    axes = {
-        "major_m": 2 * k * math.sqrt(w[1]),
-        "minor_m": 2 * k * math.sqrt(w[0]),
-        "major_azimuth_deg": math.degrees(math.atan2(major[0], major[1])) % 180.0,
-        "centre_east_m": float(mu[0]),
-        "centre_north_m": float(mu[1]),
-    }
-    return pts[0], pts[1], axes
-
-
 # ------------------------------------------------------------------ the page
 def _fmt(x: float, nd: int = 3) -> str:
     return "–" if x is None or not math.isfinite(x) else f"{x:.{nd}f}"
@@ -253,27 +152,6 @@ def _pct_ci(lo: float, hi: float) -> str:
     return f"{100 * lo:.2f}-{100 * hi:.2f} %"
 
 
-def _columns(table) -> dict[str, np.ndarray]:
-    out = {}
-    for name in table.column_names:
-        col = table.column(name)
-        try:
-            out[name] = col.to_numpy(zero_copy_only=False)
-        except Exception:  # noqa: BLE001 - a column arrow cannot give numpy keeps its list
-            out[name] = np.asarray(col.to_pylist(), dtype=object)
-    return out
-
-
-def _num(c: dict, key: str) -> np.ndarray:
-    if key not in c:
-        return np.full(len(c["case"]), np.nan)
-    v = c[key]
-    try:
-        return np.asarray([np.nan if x is None else float(x) for x in v], float)
-    except (TypeError, ValueError):
-        return np.full(len(v), np.nan)
-
-
 def numeric_inputs(c: dict, disp) -> dict[str, np.ndarray]:
     """Every drawn input as numbers (a file choice as one 0/1 indicator per option), for
     the rank correlations; rows not applied anywhere are left out."""
@@ -287,7 +165,7 @@ def numeric_inputs(c: dict, disp) -> dict[str, np.ndarray]:
             for p in r.options:
                 out[f"{r.name}={p.stem}"] = (vals == p.stem).astype(float)
         else:
-            out[r.name] = _num(c, key)
+            out[r.name] = num(c, key)
     return out
 
 
@@ -300,7 +178,7 @@ def write_report(out: Path) -> Path:
     out = Path(out)
     man = load_manifest(out)
     table = read_results(out)
-    c = _columns(table)
+    c = columns(table)
     disp = load_dispersions(man["dispersions"])
     cons = load_constraints(man["constraints"])
     rep = out / "report"
@@ -319,7 +197,7 @@ def write_report(out: Path) -> Path:
         f"{counts['failed']} failed (raised). Scenario `{man['scenario']}`; dispersions "
         f"`{man['dispersions']}`; constraints `{man['constraints']}`; code {man['git']}."
     )
-    wall = _num(c, "wall_time_s")
+    wall = num(c, "wall_time_s")
     if np.any(np.isfinite(wall)):
         w(
             f"Wall time per case: mean {np.nanmean(wall):.1f} s (sum {np.nansum(wall) / 3600:.2f} "
@@ -361,7 +239,7 @@ def write_report(out: Path) -> Path:
     w("|---|---|---|---|---|---|---|---|")
     t3 = {}
     for key, label in TABLE3_LABELS.items():
-        s = three_numbers(_num(c, key))
+        s = three_numbers(num(c, key))
         t3[key] = s
         p = PAPER_TABLE3[key]
         w(
@@ -418,7 +296,7 @@ def write_report(out: Path) -> Path:
     )
     w("")
     # -------------------------------------------------------------- event times
-    t_entry = _num(c, "t_sim_entry_s")
+    t_entry = num(c, "t_sim_entry_s")
     if np.any(np.isfinite(t_entry)):
         w("## Event times from the entry interface")
     else:
@@ -429,7 +307,7 @@ def write_report(out: Path) -> Path:
     w("|---|---|---|---|---|---|---|")
     for ev, (nom, pm) in SCHEDULE.items():
         src = "fsw" if ev in (Ev.RADAR_ON, Ev.CONSTANT_VELOCITY) else "sim"
-        x = _num(c, f"t_{src}_{ev}_s") - t_entry
+        x = num(c, f"t_{src}_{ev}_s") - t_entry
         s = three_numbers(x)
         rng = f"+-{pm:g} s" if math.isfinite(pm) else "–"
         w(
@@ -443,17 +321,17 @@ def write_report(out: Path) -> Path:
     w("| figure | n | 1 % | mean | 99 % |")
     w("|---|---|---|---|---|")
     for key, label in TABLE1_KEYS.items():
-        s = three_numbers(_num(c, key))
+        s = three_numbers(num(c, key))
         w(f"| {label} | {s['n']} | {_fmt(s['low'])} | {_fmt(s['mean'])} | {_fmt(s['high'])} |")
     w("")
     # -------------------------------------------------------------- plots
     pngs = []
-    pngs.append(_histograms(rep, c, t3))
-    pngs.append(_convergence(rep, c))
-    td = _touchdown(rep, c, cons)
+    pngs.append(mc_plots.histograms(rep, c, t3))
+    pngs.append(mc_plots.convergence(rep, c))
+    td = mc_plots.touchdown(rep, c, cons)
     if td:
         pngs.append(td)
-    fp, ell = _footprint(rep, c)
+    fp, ell = mc_plots.footprint(rep, c)
     if fp:
         pngs.append(fp)
     for title, name in pngs:
@@ -490,7 +368,7 @@ def write_report(out: Path) -> Path:
         "touchdown_north_m",
     ]
     for key in outs:
-        y = _num(c, key)
+        y = num(c, key)
         top = spearman(ins, y)[:3]
         n_y = int(np.sum(np.isfinite(y)))
         txt = "; ".join(f"{nm} {rho:+.2f} (p {p:.2g})" for nm, rho, p, _ in top) or "–"
@@ -539,7 +417,7 @@ def write_report(out: Path) -> Path:
     for r in disp.rows:
         app = np.asarray(c.get(f"applied_{r.name}", np.zeros(n, bool)), dtype=object)
         n_app = int(np.sum(app == True))  # noqa: E712 - object array of bools and None
-        x = _num(c, f"in_{r.name}") if r.distribution != "choice" else np.array([])
+        x = num(c, f"in_{r.name}") if r.distribution != "choice" else np.array([])
         tg = ", ".join(f"`{t.where}`" for t in r.targets)
         w(
             f"| {r.name} | {r.group} | {r.describe()} | {tg} | {n_app} of {n} | "
@@ -556,140 +434,3 @@ def write_report(out: Path) -> Path:
     page = rep / "report.md"
     page.write_text("\n".join(lines) + "\n")
     return page
-
-
-def _histograms(rep: Path, c: dict, t3: dict) -> tuple[str, str]:
-    keys = list(TABLE3_LABELS)
-    fig, axs = plt.subplots(4, 3, figsize=(11, 11))
-    for ax, key in zip(axs.ravel(), keys, strict=False):
-        x = finite(_num(c, key))
-        if len(x):
-            ax.hist(x, bins=max(5, min(40, len(x) // 5)), color="0.6")
-        p = PAPER_TABLE3[key]
-        for v, ls in zip(p, (":", "-", ":"), strict=True):
-            ax.axvline(v, color="C3", ls=ls, lw=1.2)
-        s = t3[key]
-        for v, ls in ((s["low"], ":"), (s["mean"], "-"), (s["high"], ":")):
-            if math.isfinite(v):
-                ax.axvline(v, color="C0", ls=ls, lw=1.0)
-        ax.set_title(TABLE3_LABELS[key], fontsize=7)
-        ax.tick_params(labelsize=7)
-    for ax in axs.ravel()[len(keys) :]:
-        ax.axis("off")
-    axs.ravel()[-1].legend(
-        [plt.Line2D([], [], color="C3"), plt.Line2D([], [], color="C0")],
-        ["paper: mean (solid), 99 % low/high (dotted)", "this run: the same"],
-        loc="center",
-        fontsize=8,
-    )
-    fig.tight_layout()
-    fig.savefig(rep / "mc_histograms.png", dpi=DPI)
-    plt.close(fig)
-    return "Table 3 quantities: histograms, the paper's values in red", "mc_histograms.png"
-
-
-def _convergence(rep: Path, c: dict) -> tuple[str, str]:
-    keys = list(TABLE3_LABELS)
-    fig, axs = plt.subplots(4, 3, figsize=(11, 11))
-    order = np.argsort(np.asarray(c["case"], int))
-    for ax, key in zip(axs.ravel(), keys, strict=False):
-        x = _num(c, key)[order]
-        x = x[np.isfinite(x)]
-        if len(x) >= 2:
-            k = np.arange(1, len(x) + 1)
-            ax.plot(k, np.cumsum(x) / k, color="C0", lw=1.0, label="mean")
-            lo = [np.percentile(x[:j], LOW_P) for j in k]
-            hi = [np.percentile(x[:j], HIGH_P) for j in k]
-            ax.plot(k, lo, color="C0", ls=":", lw=0.8, label=f"{LOW_P:g} %")
-            ax.plot(k, hi, color="C0", ls="--", lw=0.8, label=f"{HIGH_P:g} %")
-        for v, ls in zip(PAPER_TABLE3[key], (":", "-", "--"), strict=True):
-            ax.axhline(v, color="C3", ls=ls, lw=0.8)
-        ax.set_title(TABLE3_LABELS[key], fontsize=7)
-        ax.set_xlabel("cases", fontsize=7)
-        ax.tick_params(labelsize=7)
-    for ax in axs.ravel()[len(keys) :]:
-        ax.axis("off")
-    axs.ravel()[0].legend(fontsize=6)
-    fig.tight_layout()
-    fig.savefig(rep / "mc_convergence.png", dpi=DPI)
-    plt.close(fig)
-    return "Convergence of the mean and the percentiles with the number of cases", (
-        "mc_convergence.png"
-    )
-
-
-def _touchdown(rep: Path, c: dict, cons) -> tuple[str, str] | None:
-    vv, vh = _num(c, "final_vertical_velocity_mps"), _num(c, "final_horizontal_velocity_mps")
-    m = np.isfinite(vv) & np.isfinite(vh)
-    if not m.any():
-        return None
-    box = {con.quantity: con for con in cons}
-    cv, ch = box.get("final_vertical_velocity_mps"), box.get("final_horizontal_velocity_mps")
-    fig, ax = plt.subplots(figsize=(6, 4.5))
-    inside = m.copy()
-    if cv is not None and ch is not None:
-        ax.plot(
-            [0, ch.hi, ch.hi, 0, 0],
-            [cv.lo, cv.lo, cv.hi, cv.hi, cv.lo],
-            color="C3",
-            label="requirement",
-        )
-        xmax, ymax = 1.5 * ch.hi, 1.5 * cv.hi
-        ax.set_xlim(0.0, xmax)
-        ax.set_ylim(0.0, ymax)
-        inside = m & (vh <= xmax) & (vv <= ymax)
-        ok = (vv >= cv.lo) & (vv <= cv.hi) & (vh <= ch.hi)
-        ax.scatter(vh[inside & ok], vv[inside & ok], s=8, color="C0", label="inside")
-        ax.scatter(
-            vh[inside & ~ok], vv[inside & ~ok], s=12, color="C3", marker="x", label="outside"
-        )
-        out = m & ~inside
-        if out.any():
-            cases = np.asarray(c["case"])[out]
-            txt = ", ".join(
-                f"case {int(k)}: {h:.2f} / {v:.1f} m/s"
-                for k, h, v in list(zip(cases, vh[out], vv[out], strict=True))[:6]
-            )
-            ax.text(
-                0.02,
-                0.02,
-                f"off the plot (horizontal / vertical): {txt}",
-                fontsize=6,
-                transform=ax.transAxes,
-                color="C3",
-                wrap=True,
-            )
-    else:
-        ax.scatter(vh[m], vv[m], s=8, color="C0")
-    ax.set(
-        xlabel="horizontal speed at touchdown [m/s]",
-        ylabel="vertical speed [m/s]",
-        title="Touchdown velocity against the requirement",
-    )
-    ax.legend(fontsize=8, loc="upper right")
-    fig.tight_layout()
-    fig.savefig(rep / "mc_touchdown.png", dpi=DPI)
-    plt.close(fig)
-    return "Touchdown velocities and the requirement box (sec. VI.C)", "mc_touchdown.png"
-
-
-def _footprint(rep: Path, c: dict):
-    e, nn = _num(c, "touchdown_east_m"), _num(c, "touchdown_north_m")
-    m = np.isfinite(e) & np.isfinite(nn)
-    if not m.any():
-        return None, None
-    fig, ax = plt.subplots(figsize=(6, 6))
-    ax.scatter(e[m] / 1000, nn[m] / 1000, s=8, color="C0", label="touchdown")
-    ax.plot([0], [0], "k+", ms=12, label="site")
-    ell = ellipse(e, nn)
-    axes = None
-    if ell is not None:
-        x, y, axes = ell
-        ax.plot(x / 1000, y / 1000, color="C3", label="99 % ellipse (normal fit)")
-    ax.set(xlabel="east [km]", ylabel="north [km]", title="Landing footprint")
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(rep / "mc_footprint.png", dpi=DPI)
-    plt.close(fig)
-    return ("Landing footprint and its dispersion ellipse", "mc_footprint.png"), axes

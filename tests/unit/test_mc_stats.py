@@ -1,4 +1,4 @@
-"""The Monte Carlo report's statistics (edl_bench/mc_report.py) against independent truths:
+"""The Monte Carlo report's statistics (edl_bench/mc_stats.py) against independent truths:
 closed forms, binomial coverage computed here, known covariances."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from edl_bench import mc_report as R
+from edl_bench import mc_stats as R
 from edl_bench.constraints import load_constraints
 
 CONF = 0.95
