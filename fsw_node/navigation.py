@@ -26,7 +26,9 @@ After each update the estimated errors are fed back into the state and reset to 
 Gate: a measurement whose normalised innovation exceeds `gate_sigma` is rejected (the
 radar locking on the falling heatshield, a wild reading). Before the first accepted
 update, `max_rejections` rejections in a row reopen the covariance (the IMU-only error
-was larger than the filter believed); after it, never (the radar is the suspect).
+was larger than the filter believed); after it, never (the radar is the suspect); and the
+velocity's only once the radar's altitudes have qualified (it has shown it sees the
+ground: before that the suspect is what it sees).
 Onboard ground model: a sphere through the landing site at its a-priori elevation below the
 datum ellipsoid; `altitude_above_datum` (the a-priori atmosphere's reference) is the height
 above that ellipsoid along the geocentric radius.
@@ -174,7 +176,12 @@ class Navigator:
             # the covariance). Once aided, a persistent disagreement is the radar's (a lock
             # on the falling heatshield), not navigation's: it stays rejected.
             acquiring = self.t_radar is None
-            if not acquiring or self.rejections[kind] < self.p.max_rejections:
+            # The velocity's reopen also waits until the radar has shown that it sees the
+            # ground (its altitudes qualified, _qualify): before that, a persistent
+            # disagreement is as likely a return from the falling heatshield (the Monte
+            # Carlo's case 783 of seed 1 took one 245 m/s off and never separated).
+            may_reopen = acquiring and (kind != "velocity" or self.radar_qualified)
+            if not may_reopen or self.rejections[kind] < self.p.max_rejections:
                 out.detail += f"{kind} innovation {np.round(y, 2).tolist()} outside the gate; "
                 return False
             self._reopen()

@@ -300,3 +300,36 @@ def test_a_lock_on_the_falling_heatshield_does_not_qualify_the_radar():
         assert upd.altitude_accepted is (i == n - 1) and not upd.altitude_rejected
     assert nav.radar_qualified
     assert abs(nav.altitude() - (h0 - 60.0 * k * DT)) < 15.0  # [m] from 600 m off
+
+
+def test_a_wrong_velocity_before_the_altitude_qualifies_never_reopens_the_filter():
+    """The radar's velocity 240 m/s off, consistently, while its altitude holds its range
+    (not the ground: the falling heatshield) for far more than max_rejections cycles: the
+    velocity stays rejected and the navigation untouched (reopening on it moved a Monte
+    Carlo case's velocity by 245 m/s, and it never separated); then the ground, with the
+    true velocity: qualified, and the velocity taken."""
+    nav, r, v, q = _hanging()
+    nav.p = replace(nav.p, gm=0.0)
+    v_rel = np.array([-60.0, 0.0, 0.0])  # ground-relative, MCI (the vehicle hangs still)
+    to_ant = P.C_body_ant.T @ dcm(q).T
+
+    def vel(off):
+        return to_ant @ (v_rel + np.asarray(off, float))
+
+    h0 = np.linalg.norm(r) - P.ground_radius
+    k = 0
+    for _ in range(P.max_rejections + 40):
+        k += 1
+        nav.propagate(np.zeros(3), np.zeros(3), k * DT, DT)
+        upd = nav.update_radar(_radar(k, 900.0 + 5.0 * k * DT, vel([0.0, 240.0, 0.0])))
+        assert not upd.velocity_accepted and not upd.reopened, k
+    assert not nav.radar_qualified
+    assert np.linalg.norm(nav.v_rel() - v_rel) < 1.0  # not moved by the 240 m/s
+    n = P.radar_qualify_cycles
+    for i in range(n + 5):
+        k += 1
+        nav.propagate(np.zeros(3), np.zeros(3), k * DT, DT)
+        upd = nav.update_radar(_radar(k, h0 - 60.0 * k * DT - 0.2, vel([0.0, 0.0, 0.0])))
+        assert upd.velocity_accepted and not upd.reopened, i
+    assert nav.radar_qualified
+    assert np.linalg.norm(nav.v_rel() - v_rel) < 0.5
