@@ -560,8 +560,11 @@ class TruthSim:
         )
 
     def take_events(self) -> list[Event]:
+        """The events since the last call, in time order: events located inside a step
+        (line stretch, touchdown, a jettisoned body's ground contact) are found body by
+        body, not in the order they happened (a bag's topic must not go back in time)."""
         out, self.pending_events = self.pending_events, []
-        return out
+        return sorted(out, key=lambda e: e.t)
 
     def truth(self) -> Truth:
         """The truth state at the current cycle."""
