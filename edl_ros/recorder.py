@@ -32,7 +32,6 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
-import struct
 import sys
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
@@ -46,13 +45,10 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.utilities import remove_ros_args
 from std_srvs.srv import Trigger
 
-from edl_ros.bag import BagWriter, QosSpec, field_types, normalize_type
-from edl_ros.msgdef import load
+from edl_ros.bag import BagWriter, QosSpec, normalize_type
+from edl_ros.logclock import CLOCK_TYPE, LogClock, stamp_from_cdr
 
 __all__ = ["LogClock", "Recorder", "load_topic_list", "main"]
-
-CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
-_STAMPED_FIRST = ("std_msgs/msg/Header", "builtin_interfaces/msg/Time")
 
 
 def load_topic_list(spec: str | Path | Iterable[Any]) -> list[tuple[str, str, QosSpec]]:
@@ -83,61 +79,6 @@ def bench_topics() -> list[tuple[str, str, QosSpec]]:
     from edl_ros.topics import TOPICS
 
     return [(t.full, t.type, t.qos) for t in TOPICS]
-
-
-def stamp_from_cdr(data: bytes, offset: int = 4) -> int:
-    """Sim time (ns) of a CDR message whose first field is a Header/Time (at `offset`: 8
-    for the first element of a leading sequence of them); 0 if too short or empty."""
-    if len(data) < offset + 8:
-        return 0
-    if offset == 8 and not any(data[4:8]):
-        return 0  # an empty sequence: no element, no stamp
-    fmt = "<iI" if data[1] & 1 else ">iI"
-    sec, nsec = struct.unpack_from(fmt, data, offset)
-    return sec * 1_000_000_000 + nsec
-
-
-class LogClock:
-    """Chooses every message's log time (see module doc); pure, no ROS."""
-
-    def __init__(self, share_roots: Any = None) -> None:
-        self._share_roots = share_roots
-        self._stamped: dict[str, int] = {}  # type -> offset of its stamp (0: none)
-        self.clock_ns = 0
-        self._last: dict[str, int] = {}
-
-    def stamped(self, msg_type: str) -> int:
-        """Offset of the type's stamp in its CDR bytes (see the module doc), 0 if none."""
-        if msg_type not in self._stamped:
-            self._stamped[msg_type] = self._stamp_offset(msg_type)
-        return self._stamped[msg_type]
-
-    def _stamp_offset(self, msg_type: str) -> int:
-        fields = field_types(msg_type, self._share_roots)
-        if not fields:
-            return 0
-        if fields[0][0] in _STAMPED_FIRST:
-            return 4
-        first = load(msg_type, self._share_roots)[normalize_type(msg_type)].fields[0]
-        if first.array == "seq" and first.is_message:
-            inner = field_types(first.base, self._share_roots)
-            if inner and inner[0][0] in _STAMPED_FIRST:
-                return 8
-        return 0
-
-    def on_clock(self, ns: int) -> None:
-        self.clock_ns = max(self.clock_ns, int(ns))
-
-    def log_time(self, topic: str, msg_type: str, data: bytes) -> int:
-        """The log time for this message, or 0 when no time is known yet."""
-        offset = self.stamped(msg_type)
-        t = stamp_from_cdr(data, offset) if offset else 0
-        if t <= 0:
-            t = self.clock_ns
-        t = max(t, self._last.get(topic, 0))
-        if t > 0:
-            self._last[topic] = t
-        return t
 
 
 # The recorder's own history depth (its subscriptions only; the bag keeps the offered QoS):
