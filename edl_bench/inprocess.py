@@ -16,18 +16,20 @@ got to fault/command (both in the bag only).
 
 from __future__ import annotations
 
+import json
 import time
 from pathlib import Path
 
 from edl_bench import cores
 from edl_bench.checkpoints import Start, Writer
 from edl_bench.scenario import RunSpec
-from edl_core.contract import Status
+from edl_core.contract import Event, Status
 from edl_core.params import edited
 from edl_ros import convert, odometry
 from edl_ros.bag import BagWriter
-from edl_ros.topics import FAULT_TOPICS, TOPICS
-from fault_node.injector import Injector
+from edl_ros.logclock import LogClock
+from edl_ros.topics import FAULT_BUS, FAULT_TOPICS, TOPICS
+from fault_node.injector import SOURCE, Injector
 from fault_node.plan import FaultPlan
 from fsw_node.core import FswOutput
 from sim_node.views import SceneViews
@@ -49,6 +51,7 @@ class BagSink:
         self.epoch = epoch
         self.writer = BagWriter(bag_dir, custom_data=custom_data, compression=compression)
         self.live = live
+        self._log = LogClock()
         self._topics = {}
         for t in topics:
             self.writer.add_topic(t.full, t.type, t.qos)
@@ -67,6 +70,18 @@ class BagSink:
 
     def clock(self, t: float) -> None:
         self._write("/clock", convert.clock(self.epoch, t), t)
+        self._log.on_clock(convert.stamp_ns(self.epoch, t))
+
+    def put_bus(self, name: str, obj, frame_id: str | None = None) -> None:
+        """What fault_node publishes (a faulted input, a frame tick), logged by the
+        recorder's own rule (edl_ros.logclock.LogClock: the stamp, never going back on a
+        topic): a delay or a reorder delivers inputs out of stamp order."""
+        tp = self._topics[name]
+        data = convert.encode(tp.type, obj, self.epoch, frame_id=frame_id)
+        ns = self._log.log_time(tp.full, tp.type, data)
+        self.writer.write(tp.full, data, ns)
+        if self.live is not None:
+            self.live.log(tp.full, data, ns)
 
     def _write(self, topic: str, data: bytes, t: float) -> None:
         ns = convert.stamp_ns(self.epoch, t)
@@ -147,6 +162,7 @@ def run_inprocess(
     if checkpoints is not None and bag_dir is None:
         raise ValueError("checkpoints are written beside a bag: give bag_dir")
     inj = Injector(plan, seed, sim.dt) if plan is not None else None
+    delivered = {s: 0 for s in FAULT_BUS}  # messages delivered so far, per stream
     topics = TOPICS if inj is None else (*TOPICS, *FAULT_TOPICS)
     bag = None
     if bag_dir is not None:
@@ -214,6 +230,12 @@ def run_inprocess(
             else:
                 for d in inj.inputs(sim.cycle, imu, r, disc):
                     fsw.receive(d.stream, d.msg, d.frame_id)
+                    delivered[d.stream] += 1
+                    if bag:  # as fault_node publishes it
+                        bag.put_bus(FAULT_BUS[d.stream], d.msg, d.frame_id)
+                if bag:
+                    tick = Event("frame", SOURCE, sim.cycle, float(imu.t), json.dumps(delivered))
+                    bag.put_bus("fault/frame", tick)
                 out = fsw.frame(sim.cycle, imu.t)
                 records()
             if sink:

@@ -19,7 +19,10 @@ for trigger tests and navigation-error records. Crafted cases edit the per-cycle
 (`CycleInputs`) and replay them either way (`write_inputs_bag`).
 
 Since the flight software is deterministic in its inputs, replaying the bag of a
-closed-loop run reproduces its events at the same cycles.
+closed-loop run reproduces its events at the same cycles. A run with a fault plan is
+replayed from what the flight software read behind the injector (the faulted inputs and
+the frame ticks, recorded on fault/*): fsw_node then runs behind the player as it ran
+behind fault_node, and its outputs equal the recording's too.
 """
 
 from __future__ import annotations
@@ -79,6 +82,7 @@ def run_replay(
     from edl_bench.replay_check import check_bag
     from edl_bench.scenario import load_scenario
     from edl_ros.bag import bag_files
+    from edl_ros.cycles import has_bus
     from edl_ros.topics import TOPICS
 
     if node not in NODES:
@@ -93,6 +97,8 @@ def run_replay(
     with Harness(out) as h:
         edits = h.write("edits.yaml", spec.edits_yaml()) if spec.edits else None
         params = node_parameters(spec, seed, edits)[NODES[node]]
+        if has_bus(bag):  # a run with a fault plan: the inputs as read behind the injector
+            params["fault_bus"] = True
         result_file = h.work / "player.json"
         h.recorder(out, [t for t in TOPICS if t.name in OUTPUT_TOPICS])
         h.node(NODES[node], params)
@@ -142,9 +148,12 @@ def cmd_replay(args: argparse.Namespace) -> int:
               "and navigation equal the recording's")  # fmt: skip
         return 0
     print(f"edl replay: DIVERGED: {diff}")
-    if has_faults(args.bag):
-        print("edl replay: the recording injected faults: the fresh node read the sensor "
-              "topics without them, so a divergence is expected")  # fmt: skip
+    from edl_ros.cycles import has_bus
+
+    if has_faults(args.bag) and not has_bus(args.bag):
+        print("edl replay: the recording injected faults but holds no faulted inputs (a bag "
+              "of an older rig): the fresh node read the sensor topics without them, so a "
+              "divergence is expected")  # fmt: skip
     return 1 if args.expect_identical else 0
 
 

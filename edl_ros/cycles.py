@@ -1,7 +1,9 @@
 """A bag's per-cycle flight-software inputs: grouping, decoding, stepping, writing.
 
 `load_inputs` groups a bag's /clock, imu/increment, radar/measurement and
-sensors/discrete by cycle as their recorded CDR bytes (`CycleInputs`); `decode` turns one
+sensors/discrete by cycle as their recorded CDR bytes (`CycleInputs`); in a run with a
+fault plan, `load_bus_inputs` groups what fsw_node read behind the injector (the faulted
+inputs on fault/*, and each cycle's fault/frame tick) by frame (`BusFrame`); `decode` turns one
 cycle into the contract types exactly as fsw_node decodes what it receives
 (edl_ros.convert); `replay_inprocess` steps a flight-software core (any object with
 fsw_node.core.FlightSoftware's `step`) through them; `write_inputs_bag` writes (crafted)
@@ -55,6 +57,63 @@ def load_inputs(bag: str | Path) -> list[CycleInputs]:
         ci.clock = clocks.get(ci.stamp_ns)
         for kind in SENSORS:
             ci.data.setdefault(kind, None)
+    return out
+
+
+BUS = {k: f"fault/{t}" for k, (t, _) in SENSORS.items()}  # edl_ros.topics.FAULT_BUS
+FRAME = "fault/frame"
+
+
+@dataclass
+class BusFrame:
+    """One frame of a faulted run as fsw_node read it: the faulted inputs delivered since
+    the last frame (stream -> CDR bytes, in delivery order), the frame tick, its /clock."""
+
+    cycle: int
+    stamp_ns: int
+    tick: bytes
+    clock: bytes | None = None
+    data: dict[str, list[bytes]] = field(default_factory=dict)
+
+
+def has_bus(bag: str | Path) -> bool:
+    """Whether the bag recorded the faulted inputs (a run with a fault plan)."""
+    from edl_ros.bag import read_messages
+
+    topic = f"{NAMESPACE}/{FRAME}"
+    return any(True for _ in read_messages(bag, [topic], decode=False))
+
+
+def load_bus_inputs(bag: str | Path) -> list[BusFrame]:
+    """The faulted inputs of a run with a fault plan, frame by frame: frame k gets each
+    stream's messages up to the count its tick says were delivered (fault_node.node), so
+    the grouping does not depend on the order the recorder received topics in."""
+    import json
+
+    from edl_ros.bag import read_messages
+
+    names = {f"{NAMESPACE}/{t}": k for k, t in BUS.items()}
+    frame_topic = f"{NAMESPACE}/{FRAME}"
+    msgs: dict[str, list[bytes]] = {k: [] for k in BUS}
+    ticks: list[tuple[bytes, object, int]] = []
+    clocks: dict[int, bytes] = {}
+    for m in read_messages(bag, [*names, frame_topic, "/clock"], decode=False):
+        if m.topic == "/clock":
+            clocks[convert.clock_ns(m.data)] = m.data
+        elif m.topic == frame_topic:
+            ev, stamp = convert.decode_stamped("edl_msgs/msg/EdlEvent", m.data)
+            ticks.append((m.data, ev, stamp))
+        else:
+            msgs[names[m.topic]].append(m.data)
+    out, used = [], {k: 0 for k in BUS}
+    for data, ev, stamp in ticks:
+        counts = json.loads(ev.reason)
+        f = BusFrame(int(ev.cycle), stamp, data, clocks.get(stamp))
+        for k in BUS:
+            n = int(counts.get(k, used[k]))
+            f.data[k] = msgs[k][used[k] : n]
+            used[k] = max(used[k], n)
+        out.append(f)
     return out
 
 

@@ -4,7 +4,10 @@
         --ros-args -r __ns:=/edl
 
 Per cycle, in order: /clock, imu/increment, radar/measurement, sensors/discrete, each as
-the recorded CDR bytes (bit-exact). Cycle k goes out only once the command of a cycle
+the recorded CDR bytes (bit-exact). A bag of a run with a fault plan is replayed as the
+flight software read it behind the injector (edl_ros.cycles.load_bus_inputs; fsw_node with
+`fault_bus`): per frame, /clock, the faulted inputs delivered since the last frame on
+fault/*, then the frame tick on fault/frame. Cycle k goes out only once the command of a cycle
 >= k - W has come back on fsw/command (W = 1: strict lock-step); a cycle whose command
 never comes (e.g. a crafted missing IMU sample the node skips) does not block, since any
 later command counts. After the last cycle it waits for the commands to come back (or
@@ -25,7 +28,8 @@ import rclpy
 from rclpy.utilities import remove_ros_args
 
 from edl_core.contract import Command, Status
-from edl_ros.cycles import decode, load_inputs
+from edl_ros import convert
+from edl_ros.cycles import BUS, FRAME, decode, has_bus, load_bus_inputs, load_inputs
 from edl_ros.node import EdlNode, run_node
 
 # Subscribers each input stream must have before the first cycle: the node (the replay's
@@ -39,13 +43,13 @@ class Player(EdlNode):
     def __init__(self, args: argparse.Namespace):
         super().__init__("player")
         self.args = args
-        self.inputs = load_inputs(args.bag)
-        self.pubs = {
-            "clock": self.output("/clock"),
-            "imu": self.output("imu/increment"),
-            "radar": self.output("radar/measurement"),
-            "discrete": self.output("sensors/discrete"),
-        }
+        self.bus = has_bus(args.bag)
+        self.inputs = load_bus_inputs(args.bag) if self.bus else load_inputs(args.bag)
+        topics = {**BUS, "frame": FRAME} if self.bus else {
+            "imu": "imu/increment", "radar": "radar/measurement", "discrete": "sensors/discrete"
+        }  # fmt: skip
+        self.pubs = {"clock": self.output("/clock")}
+        self.pubs.update({k: self.output(t) for k, t in topics.items()})
         self.p_status = self.output("sim/status")
         self.last_cmd = -1
         self.n_cmd = 0
@@ -83,8 +87,10 @@ class Player(EdlNode):
             if ci.clock is not None:
                 self.pubs["clock"].publish_raw(ci.clock)
             for kind in ("imu", "radar", "discrete"):
-                if ci.data.get(kind) is not None:
-                    self.pubs[kind].publish_raw(ci.data[kind])
+                for data in self._data(ci, kind):
+                    self.pubs[kind].publish_raw(data)
+            if self.bus:
+                self.pubs["frame"].publish_raw(ci.tick)
             fed += 1
             rclpy.spin_once(self, timeout_sec=0.0)
         last = self.inputs[fed - 1].cycle if fed else -1
@@ -114,12 +120,20 @@ class Player(EdlNode):
             return 3
         return 0
 
+    def _data(self, ci, kind: str) -> list[bytes]:
+        if self.bus:
+            return ci.data.get(kind, [])
+        return [] if ci.data.get(kind) is None else [ci.data[kind]]
+
     def _status(self, fed: int, stalled: bool) -> Status:
         state = Status.FAILED if stalled else Status.FINISHED
         detail = "replay stalled" if stalled else "replay input ended"
         if not fed:
             return Status(state, 0, 0.0, 0.0, detail)
         ci = self.inputs[fed - 1]
+        if self.bus:
+            tick = convert.decode("edl_msgs/msg/EdlEvent", ci.tick)
+            return Status(state, ci.cycle, float(tick.t), 0.0, detail)
         first = next(x for x in decode(ci) if x is not None)
         return Status(state, ci.cycle, float(first.t), 0.0, detail)
 

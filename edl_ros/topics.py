@@ -208,17 +208,26 @@ FAULT_TOPICS = (
         "the command the vehicle gets (fsw/command after actuator faults; sim_node's input)",
     ),
 )
-# Not recorded: the faulted inputs fsw_node reads behind the injector (what reached it is
-# in the records), the frame tick that starts its cycle (EdlEvent 'frame', cycle k, reason
-# JSON: messages delivered so far per stream) and the radar faults of each cycle (EdlEvent
+# What fsw_node reads behind the injector, recorded too (a faulted run replays from them:
+# edl_bench.replay): the faulted inputs as delivered, and the frame tick that starts its
+# cycle k (EdlEvent 'frame', reason JSON: messages delivered so far per stream). Their log
+# time is the recorder's rule (edl_ros.recorder.LogClock: the stamp, never going back on a
+# topic), in process too. Not recorded: the radar faults of each cycle (EdlEvent
 # 'radar_faults', reason JSON [[name, kind, params], ...]) radar_node waits for.
 FAULT_BUS = {"imu": "fault/imu/increment", "radar": "fault/radar/measurement"}
 FAULT_BUS["discrete"] = "fault/sensors/discrete"
+_BUS = "fault_node"
+FAULT_TOPICS += (
+    Topic(FAULT_BUS["imu"], "edl_msgs/msg/ImuIncrement", STREAM, _BUS, "as delivered", "imu",
+          "with a fault plan: the IMU samples fsw_node got (faulted)"),
+    Topic(FAULT_BUS["radar"], "edl_msgs/msg/RadarMeasurement", STREAM, _BUS, "as delivered",
+          "radar_antenna", "with a fault plan: the radar outputs fsw_node got (faulted)"),
+    Topic(FAULT_BUS["discrete"], "edl_msgs/msg/DiscreteSensors", STREAM, _BUS, "as delivered",
+          "-", "with a fault plan: the discrete samples fsw_node got (faulted)"),
+    Topic("fault/frame", "edl_msgs/msg/EdlEvent", STREAM, _BUS, "every cycle", "-",
+          "with a fault plan: the tick of fsw_node's cycle k (messages delivered so far)"),
+)  # fmt: skip
 FAULT_CONTROL_TOPICS = (
-    Topic(FAULT_BUS["imu"], "edl_msgs/msg/ImuIncrement", STREAM, "fault_node", "", "imu", ""),
-    Topic(FAULT_BUS["radar"], "edl_msgs/msg/RadarMeasurement", STREAM, "fault_node", "", "", ""),
-    Topic(FAULT_BUS["discrete"], "edl_msgs/msg/DiscreteSensors", STREAM, "fault_node", "", "", ""),
-    Topic("fault/frame", "edl_msgs/msg/EdlEvent", STREAM, "fault_node", "", "", ""),
     Topic("fault/radar", "edl_msgs/msg/EdlEvent", STREAM, "fault_node", "", "", ""),
 )
 

@@ -123,8 +123,9 @@ class FaultNode(EdlNode):
         n = int(self.params["min_subscribers"])
         self.wait_for_peers(
             {
-                **{FAULT_BUS[s]: (p, 1) for s, p in self.p_bus.items()},
-                "fault/frame": (self.p_frame, 1),
+                # fsw_node and the recorder (the faulted inputs are recorded)
+                **{FAULT_BUS[s]: (p, n) for s, p in self.p_bus.items()},
+                "fault/frame": (self.p_frame, n),
                 "fault/radar": (self.p_radar, 1),
                 "fault/command": (self.p_cmd, n),
                 "fault/records": (self.p_records, max(1, n - 1)),

@@ -14,8 +14,10 @@ one, without pyros). Exits when sim/status says FINISHED or FAILED
 Behind a fault injector (`fault_bus` true, a run with a fault plan) it reads its inputs on
 fault/imu/increment, fault/radar/measurement and fault/sensors/discrete as they come
 (FlightSoftware.receive) and runs cycle k on the injector's fault/frame tick of k
-(FlightSoftware.frame), once it holds every message the tick says was delivered; so a
-dropped, late, repeated or corrupted input reaches the core exactly as in process.
+(FlightSoftware.frame), once it holds every message the tick says was delivered, and
+hands the core exactly those (a message that came early, for a later tick, waits for it:
+a replay runs ahead of the flight software); so a dropped, late, repeated or corrupted
+input reaches the core exactly as in process.
 
 With `own_clock` (a real-time run) it is a flight computer on its own clock: it takes
 inputs as they come (FlightSoftware.receive) and runs its frames on its own wall-clock
@@ -73,6 +75,8 @@ class FswNode(EdlNode):
         self.p_diag = self.output("/diagnostics") if self.params["diagnostics"] else None
         self.fault_bus = bool(self.params["fault_bus"])
         self.received = {s: 0 for s in FAULT_BUS}
+        self.bus_held: dict[str, list] = {s: [] for s in FAULT_BUS}  # (msg, frame) not yet taken
+        self.taken = {s: 0 for s in FAULT_BUS}
         self.ticks: list[tuple[int, float, dict]] = []
         self.fsw: FlightSoftware = self.core("fsw", lambda: FlightSoftware.from_inputs(self.inputs))
         self.p_cmd = self.output("fsw/command")
@@ -126,8 +130,7 @@ class FswNode(EdlNode):
         topic = by_name(FAULT_BUS[stream])
 
         def cb(data: bytes) -> None:
-            msg, frame = convert.decode_framed(topic.type, data)
-            self.fsw.receive(stream, msg, frame)
+            self.bus_held[stream].append(convert.decode_framed(topic.type, data))
             self.received[stream] += 1
             self._try_frames()
 
@@ -139,7 +142,13 @@ class FswNode(EdlNode):
 
     def _try_frames(self) -> None:
         while self.ticks and all(self.received[s] >= n for s, n in self.ticks[0][2].items()):
-            k, t, _n = self.ticks.pop(0)
+            k, t, counts = self.ticks.pop(0)
+            for s in FAULT_BUS:  # exactly the messages delivered up to this tick
+                n = int(counts.get(s, self.taken[s])) - self.taken[s]
+                for msg, frame in self.bus_held[s][:n]:
+                    self.fsw.receive(s, msg, frame)
+                del self.bus_held[s][:n]
+                self.taken[s] += max(n, 0)
             self._run_cycle(k, lambda k=k, t=t: self.fsw.frame(k, t), t)
 
     def _run_cycle(self, k: int, run=None, t_frame: float | None = None) -> None:

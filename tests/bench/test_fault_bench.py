@@ -33,6 +33,9 @@ def test_bench_equals_in_process_with_a_fault_plan(runs):
     p = payloads(bench)
     assert len(p["/edl/fault/records"]) == 2
     assert len(p["/edl/fault/command"]) == len(p["/edl/fsw/command"]) > 1000
+    # what fsw_node read behind the injector is recorded (a faulted run replays from it)
+    assert len(p["/edl/fault/frame"]) == len(p["/edl/fault/imu/increment"]) > 1000
+    assert 1000 < len(p["/edl/fault/radar/measurement"]) <= len(p["/edl/fault/frame"])
     assert (bench / "logs" / "fault_node.log").stat().st_size > 0
 
 
