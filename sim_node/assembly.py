@@ -8,8 +8,9 @@ import numpy as np
 from edl_core.rotation import rpy_to_dcm
 
 from . import dynamics as dyn
+from .aero_tables import ParachuteAero
 from .train import Environment, Train
-from .vehicle import ParachuteAero, Vehicle
+from .vehicle import Vehicle
 
 
 def pack(

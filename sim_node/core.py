@@ -29,6 +29,7 @@ from edl_core.rotation import dcm_from_quat
 from . import dynamics as dyn
 from . import events as ev
 from . import ground
+from .aero_tables import ParachuteAero, load_parachute_aero
 from .assembly import pack, unpack
 from .atmosphere import Atmosphere
 from .imu import ImuModel, ImuParams
@@ -44,7 +45,7 @@ from .integrator import (
 )
 from .outputs import truth_snapshot
 from .train import Environment, Train
-from .vehicle import ParachuteAero, Vehicle, load_parachute_aero
+from .vehicle import Vehicle
 from .winds import Winds
 
 PYRO_ORDER = tuple(Pyro)

@@ -29,9 +29,10 @@ from edl_core.params import Opt, ParameterError, Qty, load
 from edl_core.rotation import dcm_x_to, quat_from_dcm
 
 from . import dynamics as dyn
+from .aero_tables import ParachuteAero
 from .integrator import STOP_NONE, rk4_steps
 from .train import INFLATED_BEFORE_START, NOT_FIRED, Environment, Train, Wrist
-from .vehicle import CAPSULE_UNDER_CHUTE, ENTRY_PARTS, ParachuteAero, Vehicle
+from .vehicle import CAPSULE_UNDER_CHUTE, ENTRY_PARTS, Vehicle
 
 DROP_SCHEMA = {
     "__optional__": True,

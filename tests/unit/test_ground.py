@@ -13,10 +13,11 @@ from _physics import environment
 from edl_core.frames import mci_to_fixed
 from sim_node import dynamics as dyn
 from sim_node import ground
+from sim_node.aero_tables import load_parachute_aero
 from sim_node.assembly import pack
 from sim_node.integrator import STOP_NONE, rk4_steps
 from sim_node.train import Environment, Train
-from sim_node.vehicle import BodyDef, LineDef, Vehicle, load_parachute_aero
+from sim_node.vehicle import BodyDef, LineDef, Vehicle
 
 CFG = "config"
 

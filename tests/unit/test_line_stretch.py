@@ -11,8 +11,9 @@ from edl_bench.scenario import CONFIG_DIR
 from edl_core.params import edited
 from edl_core.rotation import dcm_from_quat
 from sim_node import events as ev
+from sim_node.aero_tables import load_parachute_aero
 from sim_node.initial import InitialState, initial_train
-from sim_node.vehicle import Vehicle, load_parachute_aero
+from sim_node.vehicle import Vehicle
 
 VEH = CONFIG_DIR / "vehicle" / "phoenix.yaml"
 

@@ -13,8 +13,8 @@ from edl_bench.scenario import CONFIG_DIR, load_scenario
 from edl_core.contract import Command
 from edl_core.params import edited
 from sim_node import dynamics as dyn
+from sim_node.aero_tables import load_parachute_aero
 from sim_node.core import TruthSim
-from sim_node.vehicle import load_parachute_aero
 
 PC = load_parachute_aero(CONFIG_DIR / "vehicle" / "phoenix_parachute.yaml")
 
