@@ -1,0 +1,121 @@
+"""What the truth core reports at a cycle (TruthSim's outputs, sensing.py): the truth
+snapshot, the IMU increments, the discrete switches (leg touchdown sensors, separation
+switches), the events since the last call, the touchdown record, and the probe the
+scripted timeline reads. A mixin of sim_node.core.TruthSim: it reads the state the core
+keeps (y, model, train, env, vehicle) and changes none of what the integration carries."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from edl_core.contract import DiscreteSample, Event, ImuSample, Touchdown, Truth
+from edl_core.rotation import dcm_from_quat
+
+from . import dynamics as dyn
+from .integrator import point_position
+from .outputs import truth_snapshot
+
+
+class Sensing:
+    def _footpads(self, b: int) -> np.ndarray:
+        v = self.vehicle
+        st = v.footpad_station if self.legs_deployed else v.stowed_footpad_station
+        ang = v.footpad_clock
+        pts = np.column_stack(
+            [np.full(3, st), v.footpad_radius * np.cos(ang), v.footpad_radius * np.sin(ang)]
+        )
+        return np.ascontiguousarray(pts - self.train.bodies[b].cg)
+
+    def _touchdown_record(self, t: float) -> Touchdown:
+        i = self.train.carrier_of("lander")
+        o = int(self.model.b_off[i])
+        y = self.y
+        r, v = y[o : o + 3], y[o + 3 : o + 6]
+        up = r / np.linalg.norm(r)
+        vrel = v - np.cross([0.0, 0.0, self.env.planet.rotation_rate], r)
+        vv = -float(np.dot(vrel, up))
+        vh = float(np.linalg.norm(vrel + vv * up))
+        R = dcm_from_quat(y[o + 6 : o + 10])
+        att = float(np.arccos(np.clip(np.dot(R[:, 0], -up), -1.0, 1.0)))
+        p_enu = self.env.site.enu_from_mci(self.env.planet, t, r.copy())
+        return Touchdown(
+            t=t,
+            cycle=self.cycle,
+            vertical_speed=vv,
+            horizontal_speed=vh,
+            attitude=att,
+            rate=float(np.linalg.norm(y[o + 10 : o + 13])),
+            position_enu=np.asarray(p_enu, float),
+        )
+
+    def imu(self) -> ImuSample:
+        """IMU increments over the cycle that ended at the current cycle."""
+        return self._last_imu
+
+    def _diagnose(self) -> None:
+        """The right-hand side at the current state, for its diagnostics only: nothing the
+        integration carries (peak tensions, the junction's warm start and counters) moves,
+        so reading the truth never changes the run."""
+        M = self.model
+        peak, warm, stat = self.diag_l[:, 2].copy(), M.jn_p.copy(), M.jn_stat.copy()
+        dyn.rhs(self.t, self.y, M, np.zeros_like(self.y), self.diag_b, self.diag_l)
+        self.diag_l[:, 2], M.jn_p[:], M.jn_stat[:] = peak, warm, stat
+
+    def probe(self) -> tuple[float, float]:
+        """(Mach, CG height above ground) of the body carrying the lander at the current
+        cycle, exactly as truth() reports them, without building the whole snapshot."""
+        self._diagnose()
+        i = self.train.carrier_of("lander")
+        if i < 0:
+            return 0.0, float("nan")
+        o = int(self.model.b_off[i])
+        r = float(np.linalg.norm(self.y[o : o + 3]))
+        return float(self.diag_b[i, dyn.DB_MACH]), r - self.env.ground_radius
+
+    def discrete(self) -> DiscreteSample:
+        """The discrete switches at the current cycle: leg touchdown sensors close when a
+        footpad is on the ground, and chatter closed for the deploy transient after the
+        legs snap open; separation switches follow the configuration."""
+        train = self.train
+        i = train.carrier_of("lander")
+        contact = [False, False, False]
+        if i >= 0 and self.legs_deployed:
+            pts = self._footpads(i)
+            p = np.zeros(3)
+            ground = self.env.ground_radius
+            for j in range(3):
+                point_position(self.model, self.y, i, pts[j], p)
+                contact[j] = bool(np.linalg.norm(p) - ground <= 0.0)
+            if 0.0 <= self.t - self.t_leg_deploy <= self.vehicle.leg_deploy_transient:
+                contact = [True, True, True]
+        alone = i >= 0 and train.bodies[i].parts == ("lander",)
+        return DiscreteSample(
+            self.cycle,
+            self.t,
+            contact,
+            self.legs_deployed,
+            train.has("heatshield") or (i >= 0 and "heatshield" not in train.bodies[i].parts),
+            alone,
+        )
+
+    def take_events(self) -> list[Event]:
+        """The events since the last call, in time order: events located inside a step
+        (line stretch, touchdown, a jettisoned body's ground contact) are found body by
+        body, not in the order they happened (a bag's topic must not go back in time)."""
+        out, self.pending_events = self.pending_events, []
+        return sorted(out, key=lambda e: e.t)
+
+    def truth(self) -> Truth:
+        """The truth state at the current cycle."""
+        self._diagnose()
+        return truth_snapshot(
+            self.train,
+            self.y,
+            self.model,
+            self.diag_b,
+            self.diag_l,
+            self.env,
+            self.t,
+            self.cycle,
+            self.radar_power,
+        )
