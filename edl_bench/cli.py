@@ -30,6 +30,10 @@ REPO = Path(__file__).resolve().parent.parent
 DEFAULT_SCENARIO = "nominal"
 
 
+class UsageError(ValueError):
+    """Options of `edl run` that do not go together (the message names them)."""
+
+
 def _validate(scenario: str, seed: int):
     from edl_bench.cores import validate
 
@@ -57,40 +61,40 @@ def cmd_run(args: argparse.Namespace) -> int:
         if args.from_ is not None:
             start = ckpts.load(Path(args.from_))
             if args.scenario is not None and args.scenario != start.spec.name:
-                raise DdsError(
+                raise UsageError(
                     f"--from {args.from_}: a checkpoint of {start.spec.name}, not of "
                     f"{args.scenario} (leave --scenario out)"
                 )
             if args.seed is not None and args.seed != start.seed:
-                raise DdsError(f"--from {args.from_}: seed {start.seed}, not {args.seed}")
+                raise UsageError(f"--from {args.from_}: seed {start.seed}, not {args.seed}")
             sc, args.seed = start.spec, start.seed
             print(f"edl run: from {start.describe()}", flush=True)
         else:
             args.seed = 0 if args.seed is None else args.seed
             sc = _validate(args.scenario or DEFAULT_SCENARIO, args.seed)
         if when and args.mode != "inprocess":
-            raise DdsError(
+            raise UsageError(
                 "--checkpoint-at: checkpoints are written in process (--mode inprocess); the "
                 "bench equals it to the last bit, and starts from one with --from"
             )
         plan = _plan(args.faults or sc.faults, sc)
         if plan is not None and (when or start is not None):
-            raise DdsError("--faults: not with --checkpoint-at or --from (not yet)")
+            raise UsageError("--faults: not with --checkpoint-at or --from (not yet)")
         procs = plan is not None and plan.process_only
         if args.pacing == "realtime" and (args.mode != "bench" or (plan is not None and not procs)):
-            raise DdsError(
+            raise UsageError(
                 "--pacing realtime: on the bench only (--mode bench), without a fault plan "
                 "of bus faults (a plan of process faults only flies in real time)"
             )
         if plan is not None and any(f.cls == "process" for f in plan.faults):
             if not procs or args.mode != "bench" or args.pacing != "realtime":
-                raise DdsError(
+                raise UsageError(
                     f"fault plan {plan.name}: process faults fly on the bench in real time "
                     "(--mode bench --pacing realtime), in a plan of process faults only"
                 )
         if args.rate <= 0.0:
-            raise DdsError(f"--rate {args.rate:g}: must be positive (sim s per wall s)")
-    except (ParameterError, DdsError, ckpts.CheckpointError) as exc:
+            raise UsageError(f"--rate {args.rate:g}: must be positive (sim s per wall s)")
+    except (ParameterError, DdsError, UsageError, ckpts.CheckpointError) as exc:
         print(f"edl run: {exc}", file=sys.stderr)
         print("edl run: nothing was run or recorded", file=sys.stderr)
         return 2
