@@ -18,6 +18,7 @@ import json
 import os
 import shlex
 import sys
+import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -49,7 +50,13 @@ def fly(plan_file: str, bags: str, seed: int) -> dict:
         from edl_bench.launcher import run_bench
 
         mode = "bench"
-        res = run_bench(spec, seed, out, plan=plan, pacing=("realtime", 1.0, "count"))
+        with tempfile.TemporaryDirectory(prefix="edl-campaign-") as tmp:
+            start = None
+            if plan.checkpoint is not None:  # from the minutes that matter (fault_node.plan)
+                start = _checkpoint(spec, seed, Path(tmp), plan.checkpoint)
+            res = run_bench(
+                spec, seed, out, plan=plan, pacing=("realtime", 1.0, "count"), checkpoint=start
+            )
     else:
         mode = "inprocess"
         res = run_inprocess(spec, seed, out, plan=plan)
@@ -58,6 +65,19 @@ def fly(plan_file: str, bags: str, seed: int) -> dict:
     if mode == "bench":
         summary = add_timing(out, summary)
     return add_faults(out, summary, plan, res["finish_reason"])
+
+
+def _checkpoint(spec, seed: int, out: Path, when: str) -> Path:
+    """Fly the scenario in process without a bag to a checkpoint after `when`, written to
+    OUT/checkpoints/WHEN (what the bench run then starts from)."""
+    from edl_bench.checkpoints import Writer
+    from edl_bench.inprocess import run_inprocess
+
+    writer = Writer(out, [when], spec, seed)
+    run_inprocess(spec, seed, None, checkpoints=writer)
+    if when not in writer.written:
+        raise ValueError(f"checkpoint after {when}: the {spec.name} run never got there")
+    return writer.written[when]
 
 
 def _fmt(v, unit: str = "", nd: int = 2) -> str:

@@ -78,8 +78,13 @@ def cmd_run(args: argparse.Namespace) -> int:
                 "bench equals it to the last bit, and starts from one with --from"
             )
         plan = _plan(args.faults or sc.faults, sc)
-        if plan is not None and (when or start is not None):
-            raise UsageError("--faults: not with --checkpoint-at or --from (not yet)")
+        if plan is not None and when:
+            raise UsageError("--faults: not with --checkpoint-at (take the checkpoint first)")
+        if plan is not None and start is not None and not plan.process_only:
+            raise UsageError(
+                f"--faults {plan.name}: a plan of bus faults not with --from (its injector "
+                "starts with the run; a plan of process faults only may start from one)"
+            )
         procs = plan is not None and plan.process_only
         if args.pacing == "realtime" and (args.mode != "bench" or (plan is not None and not procs)):
             raise UsageError(

@@ -228,11 +228,14 @@ class Harness:
         p.stop(signal.SIGKILL, timeout=5.0)
         self.killed.append(p)
 
-    def restart(self, name: str) -> Proc:
-        """Start a killed process again with its command (its log: NAME.restartN.log)."""
+    def restart(self, name: str, params: dict[str, Any] | None = None) -> Proc:
+        """Start a killed process again (its log: NAME.restartN.log): with its command, or a
+        bench node with these `params` (its parameters file: NAME.restartN.params.yaml)."""
         old = next(p for p in reversed(self.killed) if p.name == name)
         n = self.restarts[name] = self.restarts.get(name, 0) + 1
-        return self.start(name, old.cmd, log_name=f"{name}.restart{n}")
+        tag = f"{name}.restart{n}"
+        cmd = old.cmd if params is None else node_command(name, self.params_file(tag, params))
+        return self.start(name, cmd, log_name=tag)
 
     def node(self, exe: str, params: dict[str, Any]) -> Proc:
         return self.start(exe, node_command(exe, self.params_file(exe, params)))

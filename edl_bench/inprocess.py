@@ -143,8 +143,8 @@ def run_inprocess(
     (edl_bench.bagdata.TraceSink) fed the same contract objects, which asks for the truth
     snapshot only at the cycles it keeps; `plan`: a fault plan (fault_node.plan) flown
     with the injector between the cores; `checkpoints`: write the checkpoints it asks
-    for (edl_bench.checkpoints.Writer; needs `bag_dir`); `start`: fly on from a checkpoint
-    (its cores, spec and seed; edl_bench.checkpoints.load)."""
+    for (edl_bench.checkpoints.Writer: into its own directory, with or without a bag);
+    `start`: fly on from a checkpoint (its cores, spec and seed; edl_bench.checkpoints.load)."""
     if start is not None:
         spec, seed = start.spec, start.seed
         sim, radar = start.sim, start.radar
@@ -159,8 +159,6 @@ def run_inprocess(
         raise ValueError(f"fault plan {plan.name}: a scripted run has no flight software")
     if plan is not None and (checkpoints is not None or start is not None):
         raise ValueError(f"fault plan {plan.name}: not with checkpoints (not yet)")
-    if checkpoints is not None and bag_dir is None:
-        raise ValueError("checkpoints are written beside a bag: give bag_dir")
     inj = Injector(plan, seed, sim.dt) if plan is not None else None
     delivered = {s: 0 for s in FAULT_BUS}  # messages delivered so far, per stream
     topics = TOPICS if inj is None else (*TOPICS, *FAULT_TOPICS)
@@ -221,6 +219,8 @@ def run_inprocess(
                 if sim.touchdown is not None and not touchdown_sent:
                     sink.put("sim/touchdown", sim.touchdown)
                     touchdown_sent = True
+            elif ckw is not None:  # no sink: the events only for the checkpoints
+                ckw.seen([e.name for e in sim.take_events()], sim.cycle)
             r = radar.measure(truth) if truth is not None else radar.off(sim.cycle, sim.t)
             if script is not None:
                 mach, agl = sim.probe()
@@ -244,13 +244,13 @@ def run_inprocess(
                     sink.put("fsw/phase", out.phase)
                 for ev in out.events:
                     sink.put("fsw/events", ev)
-                if ckw is not None:
-                    ckw.seen([e.name for e in out.events], sim.cycle)
                 if out.nav is not None and bag:
                     bag.put("fsw/nav", out.nav)
                     if odometry.due(out.nav.cycle):
                         bag.put("fsw/odom", odometry.odometry(out.nav), out.nav.t)
                 sink.put("fsw/command", out.command)
+            if ckw is not None:
+                ckw.seen([e.name for e in out.events], sim.cycle)
             cmd = out.command
             if inj is not None:
                 inj.note_events(out.events)
@@ -264,7 +264,7 @@ def run_inprocess(
             if sim.finished:
                 break
             sim.apply(cmd)
-            if sink or inj is not None:
+            if sink or inj is not None or ckw is not None:
                 evs = sim.take_events()
                 for ev in evs if sink else ():
                     sink.put("sim/events", ev)

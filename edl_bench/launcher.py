@@ -24,7 +24,10 @@ the run starts at the checkpoint's cycle, in lock-step or in real time.
 With a plan of process faults (real time only), the process-fault watcher
 (fault_node.process_node) follows the cycles and the events and writes its requests; the
 harness kills the node (SIGKILL) at each fault's onset and starts it again at its end, and
-the watch loop counts neither as a failure.
+the watch loop counts neither as a failure. A plan that kills fsw_node gives it a
+warm-restart record (`warm_store`, in the run's work directory), and its restart resumes
+from it (`warm_start`: fsw_node.node). Such a plan may start from a checkpoint (a plan of
+bus faults may not: its injector starts with the run).
 
 With a live view (`live`), the live bridge (edl_ros.live_bridge) starts before the nodes,
 and every node waits for one reader more (the bridge) before its first cycle.
@@ -109,8 +112,8 @@ def run_bench(
     out = Path(out)
     if plan is not None and spec.commander == "scripted":
         raise BenchError(f"fault plan {plan.name}: a scripted run has no flight software")
-    if plan is not None and checkpoint is not None:
-        raise BenchError(f"fault plan {plan.name}: not from a checkpoint (not yet)")
+    if plan is not None and checkpoint is not None and not plan.process_only:
+        raise BenchError(f"fault plan {plan.name}: a plan of bus faults not from a checkpoint")
     with Harness(out, dds, domain_id) as h:
         edits = h.write("edits.yaml", spec.edits_yaml()) if spec.edits else None
         params = run_parameters(spec, seed, edits, stall_timeout=timeout)
@@ -148,7 +151,9 @@ def run_bench(
         nodes = bench_nodes(spec)
         poll = None
         if procs:
-            poll = _process_faults(h, plan, params["fsw_node"], spec)
+            if any(f.params["node"] == "fsw_node" for f in plan.faults):
+                params["fsw_node"]["warm_store"] = str(h.work / "fsw_node.warm")
+            poll = _process_faults(h, plan, params, spec)
             nodes = (*nodes, "process_faults")
         elif plan is not None:
             params["fsw_node"]["fault_bus"] = True
@@ -181,9 +186,11 @@ def run_bench(
     return res
 
 
-def _process_faults(h: Harness, plan: FaultPlan, fsw: dict, spec: RunSpec):
+def _process_faults(h: Harness, plan: FaultPlan, params: dict, spec: RunSpec):
     """Start the process-fault watcher (fault_node.process_node); returns the harness's
-    poll, which kills and restarts the nodes as its request lines say."""
+    poll, which kills and restarts the nodes as its request lines say (fsw_node warm, from
+    its warm-restart record: fsw_node.node)."""
+    fsw = params["fsw_node"]
     requests = h.work / "process_faults.jsonl"
     requests.touch()
     pf = h.params_file(
@@ -207,6 +214,8 @@ def _process_faults(h: Harness, plan: FaultPlan, fsw: dict, spec: RunSpec):
             r = json.loads(line)
             if r["state"] == "on" and r["node"] in h.procs:
                 h.kill(r["node"])
+            elif r["state"] == "off" and r["node"] == "fsw_node" and "fsw_node" not in h.procs:
+                h.restart("fsw_node", {**params["fsw_node"], "warm_start": True})
             elif r["state"] == "off" and r["node"] not in h.procs:
                 h.restart(r["node"])
             done[0] += 1

@@ -20,6 +20,13 @@ checks the part's hash and type before anything runs. Pickle runs code named in 
 load only checkpoints this rig wrote (the restriction bounds it to the bench's own
 modules, it is not a sandbox).
 
+A warm-restart record (`write_warm`, `read_warm`) is one core in one file, rewritten
+atomically (a new file renamed over the old) at every frame of a flight computer that keeps
+its state in memory surviving a processor reset: a header line (JSON: format, role, cycle,
+t, seed, the part's SHA-256) and the part, checked as a checkpoint's part is. The rename
+makes a process killed mid-write leave the previous record whole (fsw_node's warm restart,
+a `process_kill` of fsw_node).
+
 This module is ROS-free and below the nodes (edl_core): the in-process runner writes
 checkpoints (edl_bench.checkpoints), every runner and node reads them.
 """
@@ -29,6 +36,7 @@ from __future__ import annotations
 import hashlib
 import io
 import json
+import os
 import pickle
 from pathlib import Path
 from typing import Any
@@ -44,6 +52,7 @@ PARTS = {
     # the run's specification (files, edits, timing), which only the rig reads
     "spec": ("edl_bench.scenario.RunSpec", ("edl_bench", "sim_node", "radar_node", "fsw_node")),
 }
+WARM_MAGIC = b"edl-bench warm-restart record\n"
 FLOOR = ("edl_core", "numpy", "builtins", "copyreg", "collections", "_codecs", "pathlib")
 
 
@@ -121,8 +130,13 @@ def read_part(directory: Path, role: str) -> tuple[Any, dict[str, Any]]:
         blob = path.read_bytes()
     except OSError as exc:
         raise CheckpointError(f"checkpoint {path}: unreadable ({exc})") from None
-    if hashlib.sha256(blob).hexdigest() != man["parts"][role]:
-        raise CheckpointError(f"checkpoint {path}: its SHA-256 is not the manifest's (damaged)")
+    return _load(blob, role, path, man["parts"][role], "the manifest's"), man
+
+
+def _load(blob: bytes, role: str, path: Path, sha256: str, whose: str) -> Any:
+    """One part from its bytes: hash (against `whose`), allowed modules and type checked."""
+    if hashlib.sha256(blob).hexdigest() != sha256:
+        raise CheckpointError(f"checkpoint {path}: its SHA-256 is not {whose} (damaged)")
     try:
         obj = _Restricted(blob, role, path).load()
     except CheckpointError:
@@ -131,4 +145,38 @@ def read_part(directory: Path, role: str) -> tuple[Any, dict[str, Any]]:
         raise CheckpointError(f"checkpoint {path}: does not load ({exc})") from None
     if _type_name(obj) != PARTS[role][0]:
         raise CheckpointError(f"checkpoint {path}: a {_type_name(obj)}, not a {PARTS[role][0]}")
-    return obj, man
+    return obj
+
+
+def write_warm(path: Path, role: str, obj: Any, meta: dict[str, Any]) -> None:
+    """Replace the warm-restart record at `path` with core `obj` of `role` (module doc)."""
+    path = Path(path)
+    if _type_name(obj) != PARTS[role][0]:
+        raise CheckpointError(f"warm record {role}: a {_type_name(obj)}, not a {PARTS[role][0]}")
+    blob = pickle.dumps(obj, protocol=5)
+    head = {"format": FORMAT, **meta, "role": role, "sha256": hashlib.sha256(blob).hexdigest()}
+    tmp = path.with_name(path.name + ".new")
+    tmp.write_bytes(WARM_MAGIC + json.dumps(head, sort_keys=True).encode() + b"\n" + blob)
+    os.replace(tmp, path)
+
+
+def read_warm(path: Path, role: str) -> tuple[Any, dict[str, Any]]:
+    """The core and header of the warm-restart record at `path` (CheckpointError naming the
+    file and what is wrong: missing, not a record, another role, damaged)."""
+    path = Path(path)
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise CheckpointError(f"warm record {path}: unreadable ({exc})") from None
+    if not data.startswith(WARM_MAGIC):
+        raise CheckpointError(f"warm record {path}: not a warm-restart record")
+    line, _, blob = data[len(WARM_MAGIC) :].partition(b"\n")
+    try:
+        head = json.loads(line)
+    except ValueError as exc:
+        raise CheckpointError(f"warm record {path}: header unreadable ({exc})") from None
+    if not isinstance(head, dict) or head.get("format") != FORMAT:
+        raise CheckpointError(f"warm record {path}: format {head!r}, this rig reads {FORMAT}")
+    if head.get("role") != role:
+        raise CheckpointError(f"warm record {path}: a {head.get('role')!r} record, not {role!r}")
+    return _load(blob, role, path, str(head.get("sha256")), "its header's"), head

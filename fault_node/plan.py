@@ -17,6 +17,10 @@ everywhere in config/), named by a scenario (`faults:`) or given with `edl run -
       - {figure: separation_agl_m, max: {value: 990.0, unit: m, source: "S: 940 m separation"}}
       - {finish: touchdown}
 
+`checkpoint: EVENT` (a plan of process faults only): the campaign (`edl faults`) first flies
+the scenario in process to a checkpoint after EVENT and flies the plan on the bench from it
+(`edl run --from`), so a real-time run covers only the minutes that matter.
+
 Triggers (exactly one of): `time` (sim time [s]), `cycle`, `event` (the first event of that
 name, from `source` fsw or sim if given; `delay` [s] after it). A fault is active in
 cycle c from its onset cycle for `duration` (rounded up to whole cycles), or to the end.
@@ -28,9 +32,10 @@ Classes and kinds (KINDS): message faults on one FSW sensor topic (`topic`:
 imu/increment, radar/measurement or sensors/discrete); sensor faults (the IMU's and the
 leg switches' act on their messages, the radar's in the radar model); actuator faults on
 the command between the flight software and the vehicle; process faults (`process_kill`,
-params {node: radar_node}) kill a node's process at the onset and start it again after
-`duration`, on the bench in real time only (in lock-step the sim would wait for the dead
-node's answer: fault_node.process_node). Expected outcomes (`expect`)
+params {node: radar_node or fsw_node}) kill a node's process at the onset and start it
+again after `duration` (fsw_node warm, from its warm-restart record), on the bench in
+real time only (in lock-step the sim would wait for the dead node's answer:
+fault_node.process_node). Expected outcomes (`expect`)
 are checked against the recorded run (edl_bench.faults) and written to the summary as
 pass or fail with the evidence.
 """
@@ -53,9 +58,9 @@ SENSOR_TOPICS = {
 }
 _P = {"min": 0.0, "min_exclusive": True}
 # nodes a process fault may kill: the radar restarts from its parameters as a powered-up
-# radar does; a flight computer's restart mid-descent needs its warm-restart state, which
-# the flight software does not model yet, so fsw_node is not among them
-PROCESS_NODES = ("radar_node",)
+# radar does; fsw_node restarts warm, from the state it keeps every frame in its
+# warm-restart record (fsw_node.node: a flight computer's memory that survives a reset)
+PROCESS_NODES = ("radar_node", "fsw_node")
 
 
 @dataclass(frozen=True)
@@ -130,7 +135,8 @@ KINDS: dict[str, Kind] = {
         "actuator", "command", {"engines": Opt((list, str)), "duty": Qty("-", min=0.0, max=1.0)}
     ),
     # process faults (bench, real time): the node's process killed (SIGKILL) at the onset
-    # and started again, fresh from its parameters, after `duration` (none: not restarted)
+    # and started again after `duration` (none: not restarted): radar_node fresh from its
+    # parameters, fsw_node warm from its warm-restart record
     "process_kill": Kind("process", "process", {"node": Opt(str, choices=PROCESS_NODES)}),
 }
 CLASSES = ("message", "sensor", "actuator", "process")
@@ -204,6 +210,9 @@ class FaultPlan:
     faults: tuple[Fault, ...]
     expect: tuple[Expectation, ...] = field(default_factory=tuple)
     scenario: str | None = None  # the scenario a campaign flies it on
+    # the event after which a campaign takes a checkpoint in process and flies the plan
+    # from it (process faults only: real time from the interesting minutes)
+    checkpoint: str | None = None
 
     @property
     def classes(self) -> list[str]:
@@ -249,6 +258,7 @@ SCHEMA = {
     "name": Opt(str),
     "description": Opt(str, optional=True, default=""),
     "scenario": Opt(str, optional=True),
+    "checkpoint": Opt(str, optional=True),
     "faults": ListOf(_FAULT, min_len=1),
     "expect": ListOf(_EXPECT, optional=True),
 }
@@ -450,8 +460,17 @@ def load_plan(path: str | Path) -> FaultPlan:
         for i, ed in enumerate(d["expect"] or [])
         if (e := _expectation(i, ed, set(names), problems))
     ]
+    plan = FaultPlan(
+        d["name"],
+        d["description"],
+        p.resolve(),
+        tuple(faults),
+        tuple(expect),
+        d["scenario"],
+        d["checkpoint"],
+    )
+    if plan.checkpoint is not None and faults and not plan.process_only:
+        problems.append("checkpoint: a plan of process faults only flies from a checkpoint")
     if problems:
         raise ParameterError(p, problems)
-    return FaultPlan(
-        d["name"], d["description"], p.resolve(), tuple(faults), tuple(expect), d["scenario"]
-    )
+    return plan

@@ -61,6 +61,9 @@ SCHEMA = {
         "max_rejections": Opt(int, min=1),
         "reopen_position_sigma": Qty("m", **_POS),
         "reopen_velocity_sigma": Qty("m/s", **_POS),
+        "dead_reckon_accel_sigma": Qty("m/s^2", **_NONNEG),
+        "dead_reckon_rate_sigma": Qty("deg/s", **_NONNEG),
+        "dead_reckon_rate_span": Qty("s", **_NONNEG),
     },
     "mass": {
         "entry_mass": Qty("kg", **_POS),
@@ -155,6 +158,10 @@ class NavParams:
     max_rejections: int
     reopen_sigma_r: float  # [m]
     reopen_sigma_v: float  # [m/s]
+    # dead reckoning over a gap in the IMU data (navigation.dead_reckon)
+    dr_accel_sigma: float  # [m/s^2] unknown change of the specific force, held over a gap
+    dr_rate_sigma: float  # [rad/s] unknown rate once the last one is no longer held
+    dr_rate_span: float  # [s] how long into a gap the last rate is extrapolated
 
 
 @dataclass(frozen=True)
@@ -209,6 +216,9 @@ def _nav(d: dict) -> NavParams:
         max_rejections=int(n["max_rejections"]),
         reopen_sigma_r=n["reopen_position_sigma"],
         reopen_sigma_v=n["reopen_velocity_sigma"],
+        dr_accel_sigma=n["dead_reckon_accel_sigma"],
+        dr_rate_sigma=n["dead_reckon_rate_sigma"],
+        dr_rate_span=n["dead_reckon_rate_span"],
     )
 
 

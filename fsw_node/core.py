@@ -158,6 +158,7 @@ class FlightSoftware:
             self.dt = math.nan
         self._inbox: dict[str, list] = {k: [] for k in INPUT_KINDS}
         self._bus_faults: list = []
+        self._warm_from: tuple[int, float] | None = None  # warm_restarted: the record's (k, t)
 
     @classmethod
     def from_inputs(cls, inputs: FswInputs) -> FlightSoftware:
@@ -173,6 +174,15 @@ class FlightSoftware:
     @property
     def phase(self) -> str:
         return self.seq.phase
+
+    def warm_restarted(self) -> None:
+        """This core was restored from its warm-restart record after a restart of its
+        computer (fsw_node): the next frame reports fault_warm_restart with the gap since
+        the record, the navigation dead-reckons over the inputs it never received, and the
+        radar must qualify again before it is used (Navigator.requalify)."""
+        self._warm_from = (self.cycle, self.t)
+        if self.edl:
+            self.nav.requalify()
 
     # ------------------------------------------------------------------ the bus
     def receive(self, kind: str, msg, frame_id: str | None = None) -> None:
@@ -192,6 +202,17 @@ class FlightSoftware:
     def frame(self, k: int, t: float) -> FswOutput:
         """One cycle on the flight computer's own frame (k, t) from what the buffers hold."""
         box = self._inbox
+        warm = self._warm_from
+        if warm is not None:
+            self._warm_from = None
+            self._bus_faults.append(
+                (
+                    "warm_restart",
+                    f"flight computer restarted warm from its record of cycle {warm[0]} (t "
+                    f"{warm[1]:.3f} s): cycles {warm[0] + 1}-{k - 1} not flown, their inputs "
+                    "never received (dead-reckoned)",
+                )
+            )
         imu = self._imu_since_last(box["imu"])
         radar = max(box["radar"], key=lambda m: m.cycle) if box["radar"] else None
         disc = max(box["discrete"], key=lambda m: m.cycle) if box["discrete"] else None

@@ -10,8 +10,14 @@ Strapdown, per IMU interval dt (delta-angle dth, delta-v dv, body axes):
 - velocity: v <- v + R(q0) (dv + dth x dv / 2) + g(r_mid) dt   (rotation compensation;
   onboard gravity: point mass + J2, the FSW's own constants);
 - position: trapezoid, r <- r + (v0 + v1) dt / 2.
-A missing or rejected IMU interval is dead-reckoned with the last good specific force
-and rate (reported by the caller as a fault).
+A missing or rejected IMU interval is dead-reckoned (reported by the caller as a fault):
+the last good specific force held, the last good rate for the first `dr_rate_span` of the
+gap and zero after it (the attitude then held: on the parachute the mean rate is near
+zero, an old rate extrapolated for seconds is not). The covariance grows as for an unknown
+constant error of those held values over the gap T (sigma_a on the specific force,
+sigma_w on the rate): P_vv += sa^2 T^2 and P_psi += sw^2 T^2, added step by step as the
+growth since the gap's previous step; the propagation carries them on into position, and
+the attitude's into velocity through [f x] psi.
 
 Filter: 9 error states x = [dr, dv, psi] (MCI; true = nav + error, and the attitude error
 psi rotates the nav frame onto the truth: R_true = (I + [psi x]) R_nav). Propagation
@@ -87,6 +93,7 @@ class Navigator:
         self.v = uplink.v_mci.copy()
         self.q = normalized(uplink.q_body_mci)
         self.w_body = np.zeros(3)  # [rad/s] last good gyro rate
+        self._gap = 0.0  # [s] dead-reckoned since the last IMU interval (dead_reckon)
         self.f_body = np.zeros(3)  # [m/s^2] last good specific force
         self.dth_prev = np.zeros(3)
         self.P = np.diag([p.sigma_r0**2] * 3 + [p.sigma_v0**2] * 3 + [p.sigma_att0**2] * 3)
@@ -98,6 +105,7 @@ class Navigator:
         # first accepted one, as (t [s], radar altitude [m], navigated vertical speed [m/s])
         self._qual: list[tuple[float, float, float]] = []
         self.radar_qualified = False
+        self._requalify = False  # after a warm restart: no radar until it qualifies again
         self.mass = math.nan
         self._q_dt, self._Q = math.nan, np.zeros((9, 9))
         self._work = np.zeros((9, 9))
@@ -121,15 +129,28 @@ class Navigator:
         self.w_body, self.f_body = dth / dt, dv / dt
         self._step(dth, dv, dt)
         self.t = t_end
+        self._gap = 0.0
 
     def dead_reckon(self, span: float) -> None:
-        """Cover `span` [s] with the last good rate and specific force, one cycle at a time."""
-        n = max(1, round(span / self.p.cycle))
+        """Cover `span` [s] of a gap without IMU data, one cycle at a time (module doc)."""
+        p = self.p
+        n = max(1, round(span / p.cycle))
         h = span / n
         for _ in range(n):
+            if self._gap + h > p.dr_rate_span + p.cycle_tolerance:
+                self.w_body = np.zeros(3)  # the attitude is held from here on
             self._step(self.w_body * h, self.f_body * h, h)
+            self._grow(self._gap, self._gap + h)
+            self._gap += h
         self.t += span
         self.dth_prev[:] = 0.0
+
+    def _grow(self, t0: float, t1: float) -> None:
+        """The covariance's growth from t0 to t1 [s] into a gap (module doc)."""
+        a2, w2 = self.p.dr_accel_sigma**2, self.p.dr_rate_sigma**2
+        growth = t1**2 - t0**2
+        self.P[3:6, 3:6] += _I3 * (a2 * growth)
+        self.P[6:9, 6:9] += _I3 * (w2 * growth)
 
     def _step(self, dth: np.ndarray, dv: np.ndarray, dt: float) -> None:
         """One strapdown interval with its covariance (fsw_node.kernels, compiled)."""
@@ -199,6 +220,19 @@ class Navigator:
         self.P[3:6, 3:6] = _I3 * p.reopen_sigma_v**2
         self.P[6:9, 6:9] = keep
 
+    def requalify(self) -> None:
+        """After a warm restart of the flight computer (fsw_node): the dead-reckoned gap
+        left the state far less certain than the covariance that aided it, so the radar
+        is treated as at its first acquisition. Its altitudes must qualify again (their
+        rate against the navigated one) before either altitude or velocity is used, and a
+        persistent disagreement may reopen the filter. A heatshield return, whose velocity
+        the grown covariance would otherwise let through, cannot qualify."""
+        self.radar_qualified = False
+        self._qual.clear()
+        self._requalify = True
+        self.t_radar = None
+        self.rejections = {"altitude": 0, "velocity": 0}
+
     def _qualify(self, radar: RadarOut, u: np.ndarray) -> tuple[bool, str]:
         """Before the filter takes its first radar altitude: the last `radar_qualify_cycles`
         consecutive valid altitudes must fall at the navigated vertical speed (their
@@ -254,7 +288,11 @@ class Navigator:
             y = np.array([h_imu - (rn - p.ground_radius)])
             ok = self._gated("altitude", H, y, np.array([[s * s]]), out)
             out.altitude_accepted, out.altitude_rejected = ok, not ok
-        if radar.velocity_valid:
+        if self._requalify and self.radar_qualified:
+            self._requalify = False
+        if radar.velocity_valid and self._requalify:
+            out.detail += "velocity not used: the radar has not qualified since the restart; "
+        elif radar.velocity_valid:
             R = dcm_from_quat(self.q)
             v_b = p.C_body_ant @ np.asarray(radar.velocity, float) - cross(self.w_body, self.lever)
             v_rel = self.v - cross(self.spin, self.r)

@@ -31,6 +31,17 @@ the frame is stale in the next one (reported); a frame the node was a whole peri
 for is skipped, not made up. Nothing waits for anything: a sensor that dies, or a
 radar_node that is restarted, leaves the frames running.
 
+With `warm_store` (a path; a run whose fault plan kills fsw_node) the node keeps its
+core's state there as a flight computer keeps it in memory that survives a processor reset:
+rewritten atomically after every frame (edl_core.checkpoint.write_warm). Started again with
+`warm_start` (the harness's restart after a `process_kill`), it resumes from that record
+instead of from its parameters: the core reports fault_warm_restart in its first frame, and
+the navigation dead-reckons over the cycles whose inputs it never received. While it is
+down no command comes; the sim holds the last one it applied (sim_node.node), as actuator
+drivers hold their state: harmless under the parachute, where the command carries no
+thruster or engine firing, and not a model of a restart in powered descent, which the
+vehicle's drivers would have to answer with their own watchdog.
+
 With `diagnostics` (a real-time run) it publishes its compute time per cycle (p50, p99,
 max) and, on its own clock, its frame counts (frames, frames_without_new_imu,
 frames_skipped) on /diagnostics every 20 cycles and at the end.
@@ -44,9 +55,11 @@ from __future__ import annotations
 
 import json
 import time
+from pathlib import Path
 
 import rclpy
 
+from edl_core.checkpoint import CheckpointError, read_warm, write_warm
 from edl_core.contract import Command, DiscreteSample, Event, ImuSample, RadarOut, Status
 from edl_core.names import Source, fault
 from edl_ros import convert, odometry, timing
@@ -54,6 +67,7 @@ from edl_ros.node import EdlNode, run_node
 from edl_ros.topics import FAULT_BUS, by_name
 from fsw_node.core import FlightSoftware, FswOutput
 from fsw_node.inputs import FswInputs
+from fsw_node.kernels import warm_up
 
 
 class FswNode(EdlNode):
@@ -69,6 +83,8 @@ class FswNode(EdlNode):
                 "cycle": (0.05, "[s] own_clock: the frame period in sim time"),
                 "rate": (1.0, "own_clock: sim seconds per wall-clock second (the rig's pacing)"),
                 "frame_phase": (0.4, "own_clock: first frame this part of a period after IMU 1"),
+                "warm_store": ("", "own_clock: keep the core's state in this file every frame"),
+                "warm_start": (False, "resume from the warm_store record (a restart)"),
             },
         )
         self.compute = timing.Stats()
@@ -78,7 +94,14 @@ class FswNode(EdlNode):
         self.bus_held: dict[str, list] = {s: [] for s in FAULT_BUS}  # (msg, frame) not yet taken
         self.taken = {s: 0 for s in FAULT_BUS}
         self.ticks: list[tuple[int, float, dict]] = []
-        self.fsw: FlightSoftware = self.core("fsw", lambda: FlightSoftware.from_inputs(self.inputs))
+        warm_up()  # the compiled kernels now, not in the first frame
+        self.warm_store = str(self.params["warm_store"])
+        if self.params["warm_start"]:
+            if not self.warm_store:
+                raise ValueError("warm_start: needs warm_store, the record to resume from")
+            self.fsw: FlightSoftware = self._warm_core()
+        else:
+            self.fsw = self.core("fsw", lambda: FlightSoftware.from_inputs(self.inputs))
         self.p_cmd = self.output("fsw/command")
         self.p_events = self.output("fsw/events")
         self.p_phase = self.output("fsw/phase")
@@ -94,6 +117,8 @@ class FswNode(EdlNode):
         self.own_clock = bool(self.params["own_clock"])
         self.period = float(self.params["cycle"]) / float(self.params["rate"])
         self.phase = float(self.params["frame_phase"])
+        if self.warm_store and not self.own_clock:
+            raise ValueError("warm_store: a flight computer on its own clock only (own_clock)")
         if self.own_clock and (self.fault_bus or not self.period > 0 or not 0 <= self.phase < 1):
             raise ValueError(
                 f"own_clock: needs a positive cycle/rate ({self.period:g} s), frame_phase in "
@@ -102,6 +127,19 @@ class FswNode(EdlNode):
         self.frames = {"frames": 0, "frames_without_new_imu": 0, "frames_skipped": 0}
         self._newest_imu: tuple[int, float] | None = None  # (cycle, t) of the newest received
         self._imu_wall = 0.0  # monotonic time the newest IMU sample arrived
+
+    def _warm_core(self) -> FlightSoftware:
+        """The core from its warm-restart record (CheckpointError naming what is wrong)."""
+        fsw, head = read_warm(Path(self.warm_store), "fsw")
+        if int(head.get("seed", -1)) != self.seed:
+            raise CheckpointError(
+                f"warm record {self.warm_store}: of seed {head.get('seed')}, not {self.seed}"
+            )
+        fsw.warm_restarted()
+        self.get_logger().info(
+            f"warm restart from {self.warm_store}: cycle {head['cycle']} (t {head['t']:.3f} s)"
+        )
+        return fsw
 
     def _on_status(self, s: Status) -> None:
         if s.state in (Status.FINISHED, Status.FAILED):
@@ -188,6 +226,9 @@ class FswNode(EdlNode):
             if odometry.due(out.nav.cycle):
                 self.p_odom.publish(odometry.odometry(out.nav), out.nav.t)
         self.p_cmd.publish(out.command)
+        if self.warm_store:
+            meta = {"cycle": k, "t": out.command.t, "seed": self.seed}
+            write_warm(Path(self.warm_store), "fsw", self.fsw, meta)
         self.cycles += 1
         if self.p_diag is not None and self.cycles % 20 == 0:
             self._publish_timing(out.command.t)

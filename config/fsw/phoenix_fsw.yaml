@@ -59,6 +59,15 @@ navigation:
   max_rejections: 40  # consecutive rejected radar cycles (2 s) before the filter reopens
   reopen_position_sigma: {value: 2000.0, unit: m, source: "E: position sigma the filter reopens with after persistent rejections"}
   reopen_velocity_sigma: {value: 10.0, unit: m/s, source: "E: velocity sigma the filter reopens with"}
+  # Dead reckoning over a gap in the IMU data (an outage, a warm restart of the flight
+  # computer): the last specific force is held, the last rate only for the first
+  # dead_reckon_rate_span of the gap (under the parachute the capsule rocks on its bridles
+  # and the riser: an old rate extrapolated for seconds turns the attitude far off, the mean
+  # rate is near zero), and the covariance grows as for an unknown constant error of the
+  # held values (fsw_node/navigation.py: dead_reckon).
+  dead_reckon_accel_sigma: {value: 1.0, unit: m/s^2, source: "E: change of the specific force over a gap of seconds on the parachute (swing, drag), 1 sigma per axis"}
+  dead_reckon_rate_sigma: {value: 5.0, unit: deg/s, source: "E: rocking rates of the capsule on the parachute in descent (a few deg/s), 1 sigma per axis"}
+  dead_reckon_rate_span: {value: 0.25, unit: s, source: "E: five cycles: a short dropout keeps the last rate, a long gap holds the attitude"}
 
 mass:
   entry_mass: {value: 572.743, unit: kg, source: "F: entry mass (kwan3217/idl phoenix_mass_prop.pro); FSW model"}

@@ -76,3 +76,55 @@ def test_a_process_fault_in_lockstep_or_in_process_is_refused(tmp_path, how):
     assert res.returncode == 2
     assert "process faults fly on the bench in real time" in res.stderr
     assert not (tmp_path / "o").exists()
+
+
+# fsw_node killed on the parachute and restarted warm (config/faults/nominal_fsw_node_restart:
+# the nominal from a checkpoint after the radar's lock, at x2)
+FSW_PLAN, FSW_KILL_T, FSW_DOWN_S = "nominal_fsw_node_restart", 915.0, 2.0
+
+
+@pytest.fixture(scope="module")
+def fsw_restarted(tmp_path_factory):
+    base = tmp_path_factory.mktemp("fswkill")
+    res = run_edl(["run", "--mode", "inprocess", "--out", str(base / "c"), "--no-report",
+                   "--checkpoint-at", "radar_lock"])  # fmt: skip
+    assert res.returncode == 0, res.stderr[-3000:]
+    out = base / "run"
+    res = run_edl(["run", "--from", str(base / "c/checkpoints/radar_lock"), "--faults", FSW_PLAN,
+                   "--pacing", "realtime", "--rate", str(RATE), "--out", str(out),
+                   "--no-report"])  # fmt: skip
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
+    return out
+
+
+@pytest.mark.slow
+def test_a_killed_flight_computer_restarts_warm_and_lands(fsw_restarted):
+    """The plan's expectations: fault_warm_restart after the kill, no exception, the
+    separation near 940 m and a touchdown inside the paper's limits."""
+    f = summary(fsw_restarted)["faults"]
+    assert f["passed"], json.dumps(f["expectations"], indent=1)
+    recs = {r.name: r for r in fault_records(fsw_restarted)}
+    assert recs["fsw_kill:on"].t == pytest.approx(FSW_KILL_T, abs=DT / 2)
+    log = (fsw_restarted / "logs/fsw_node.restart1.log").read_text()
+    assert "warm restart from" in log and "running on its own clock" in log
+
+
+@pytest.mark.slow
+def test_no_command_comes_while_the_flight_computer_is_down(fsw_restarted):
+    ks = _cycles(fsw_restarted, "fsw/command")
+    # one outage at least as long as the kill (a loaded machine may skip a few frames
+    # elsewhere: fsw_node skips the frames it was a whole period late for)
+    gaps = [(a, b) for a, b in zip(ks, ks[1:], strict=False) if b - a >= FSW_DOWN_S / DT]
+    assert len(gaps) == 1, gaps
+    first_missing, back = gaps[0][0] + 1, gaps[0][1]
+    assert abs(first_missing - FSW_KILL_T / DT) <= 3
+    assert back - first_missing >= FSW_DOWN_S / DT
+    # the restarted core's first frame names the record it resumed from and the gap
+    t = by_name("fsw/events")
+    warm = [
+        e
+        for m in read_messages(fsw_restarted, [t.full], decode=False)
+        if (e := convert.decode(t.type, m.data)).name == "fault_warm_restart"
+    ]
+    assert len(warm) == 1 and warm[0].cycle == back
+    assert f"cycles {first_missing}-{back - 1} not flown" in warm[0].reason

@@ -66,3 +66,73 @@ def test_manifest_format_and_missing_parts_are_named(tmp_path):
     (d / ck.MANIFEST).write_text('{"format": 99}')
     with pytest.raises(ck.CheckpointError, match="format 99, this rig reads 1"):
         ck.read_part(d, "radar")
+
+
+def _fsw():
+    from fsw_node.core import FlightSoftware as Real
+
+    return Real.from_file(ck_repo() / "config/fsw/phoenix_fsw.yaml")
+
+
+def ck_repo():
+    from pathlib import Path
+
+    return Path(__file__).resolve().parents[2]
+
+
+def test_a_warm_record_round_trips_and_each_rewrite_replaces_it_whole(tmp_path):
+    """fsw_node's warm-restart record: the core back as it was, the header with it; a
+    rewrite leaves no temporary file and a reader never sees half of one."""
+    fsw = _fsw()
+    rec = tmp_path / "fsw_node.warm"
+    ck.write_warm(rec, "fsw", fsw, {"cycle": 7, "t": 0.35, "seed": 3})
+    fsw.cycle = 8
+    ck.write_warm(rec, "fsw", fsw, {"cycle": 8, "t": 0.4, "seed": 3})
+    back, head = ck.read_warm(rec, "fsw")
+    assert head["cycle"] == 8 and head["seed"] == 3 and head["role"] == "fsw"
+    assert back.cycle == 8
+    a, b = fsw.frame(9, 0.45), back.frame(9, 0.45)  # the same state flies the same frame
+    assert a.command == b.command and [(e.name, e.reason) for e in a.events] == [
+        (e.name, e.reason) for e in b.events
+    ]
+    assert [p.name for p in tmp_path.iterdir()] == ["fsw_node.warm"]
+
+
+def test_a_warm_restart_reports_the_gap_in_its_first_frame():
+    fsw = _fsw()
+    fsw.cycle, fsw.t = 120, 6.0
+    fsw.warm_restarted()
+    events = fsw.frame(200, 10.0).events
+    warm = [e for e in events if e.name == "fault_warm_restart"]
+    assert len(warm) == 1 and "record of cycle 120" in warm[0].reason
+    assert "cycles 121-199 not flown" in warm[0].reason
+    assert not [e for e in fsw.frame(201, 10.05).events if e.name == "fault_warm_restart"]
+
+
+@pytest.mark.parametrize(
+    "damage, message",
+    [
+        (lambda b: b"not a record" + b, "not a warm-restart record"),
+        (lambda b: b[:-3] + b"xyz", r"its SHA-256 is not its header's \(damaged\)"),
+        (lambda b: b.replace(b'"role": "fsw"', b'"role": "sim"'), "a 'sim' record, not 'fsw'"),
+    ],
+)
+def test_a_damaged_or_foreign_warm_record_is_refused_by_name(tmp_path, damage, message):
+    rec = tmp_path / "fsw_node.warm"
+    ck.write_warm(rec, "fsw", _fsw(), {"cycle": 1, "t": 0.05, "seed": 0})
+    rec.write_bytes(damage(rec.read_bytes()))
+    with pytest.raises(ck.CheckpointError, match=message):
+        ck.read_warm(rec, "fsw")
+    with pytest.raises(ck.CheckpointError, match="unreadable"):
+        ck.read_warm(tmp_path / "none.warm", "fsw")
+
+
+def test_a_warm_record_naming_truth_code_is_refused(tmp_path):
+    from sim_node.atmosphere import Atmosphere
+
+    fsw = _fsw()
+    fsw.__dict__["smuggled"] = Atmosphere.__new__(Atmosphere)
+    rec = tmp_path / "fsw_node.warm"
+    ck.write_warm(rec, "fsw", fsw, {"cycle": 1, "t": 0.05, "seed": 0})
+    with pytest.raises(ck.CheckpointError, match=r"the fsw part names sim_node\.atmosphere"):
+        ck.read_warm(rec, "fsw")

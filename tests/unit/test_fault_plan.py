@@ -80,6 +80,7 @@ def test_every_shipped_plan_loads():
         ("unit: m/s", "unit: deg", "expect[1].max"),
         ("touchdown_vertical_speed_mps", "touchdown_speed", "carries no unit in its name"),
         ("source: fsw, delay", "source: radar, delay", "faults[1].trigger.source"),
+        ("name: t\n", "name: t\ncheckpoint: radar_lock\n", "checkpoint: a plan of process"),
     ],
 )
 def test_a_wrong_plan_names_the_problem(tmp_path, old, new, needle):

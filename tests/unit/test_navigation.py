@@ -237,6 +237,61 @@ def test_missing_cycles_are_dead_reckoned_with_the_last_rate_and_force():
     assert np.linalg.norm(b.v - a.v) < 1e-6 and np.linalg.norm(b.r - a.r) < 1e-5
 
 
+def _rocking(nav: Navigator, t0: float, t1: float, gap=None) -> Navigator:
+    """Fly `nav` over [t0, t1] on a capsule rocking on its bridles: pitch 10 deg sin(2 pi
+    t / 3 s), specific force 3.7 m/s^2 along body -x (the drag); no IMU inside `gap`."""
+    A, om, f = math.radians(10.0), 2 * math.pi / 3.0, np.array([-3.7, 0.0, 0.0])
+    for k in range(round(t0 / DT) + 1, round(t1 / DT) + 1):
+        t = k * DT
+        if gap is not None and gap[0] < t <= gap[1] + 1e-9:
+            nav.propagate(None, None, t, 0.0)
+            continue
+        dth = np.array([0.0, A * (math.sin(om * t) - math.sin(om * (t - DT))), 0.0])
+        nav.propagate(dth, f * DT, t, DT)
+    return nav
+
+
+def test_a_long_gap_holds_the_attitude_and_its_error_stays_inside_the_covariance():
+    """A 4 s gap in the IMU data on a rocking capsule (a warm restart of the flight
+    computer): the last rate is extrapolated for dr_rate_span only, then the attitude is
+    held, and the covariance grown over the gap covers the error it leaves (against the
+    same flight with every IMU interval: the truth here)."""
+    gap = (2.0, 6.0)  # [s] the gap starts at the rocking's largest rate (t = 0, 3, 6 s)
+    full = _rocking(_nav([R0, 0, 0], [0, 0, 0], gm=0.0), 0.0, 6.0)
+    held = _rocking(_nav([R0, 0, 0], [0, 0, 0], gm=0.0), 0.0, 6.0, gap)
+    old = _rocking(_nav([R0, 0, 0], [0, 0, 0], gm=0.0, dr_rate_span=1e9), 0.0, 6.0, gap)
+    assert np.all(held.w_body == 0.0)
+
+    def att_err(n):  # [deg] the angle between the two attitudes
+        d = quat_mul(full.q * np.array([-1, -1, -1, 1]), n.q)
+        return math.degrees(2 * math.acos(min(1.0, abs(d[3]))))
+
+    # held, the attitude is off by at most the rocking's amplitude; the old rule (the
+    # last rate for the whole gap) turns it far further
+    assert att_err(held) < 20.0 < att_err(old)
+    dv = held.v - full.v
+    sig_v = np.sqrt(np.diag(held.P)[3:6])
+    assert np.all(np.abs(dv) < 3.0 * sig_v), (dv, sig_v)
+    sig_psi = math.degrees(math.sqrt(held.P[7, 7]))
+    assert att_err(held) < 3.0 * sig_psi
+    # the growth itself: P_vv by sa^2 T^2 and P_psi by sw^2 T^2 at least over the gap
+    T = gap[1] - gap[0]
+    assert held.P[6, 6] >= P.dr_rate_sigma**2 * T**2
+    assert held.P[3, 3] - full.P[3, 3] >= P.dr_accel_sigma**2 * T**2
+
+
+def test_a_gap_covered_at_once_or_cycle_by_cycle_gives_the_same_state():
+    """The held rate and the growth follow the gap's own clock, not the calls."""
+    a = _rocking(_nav([R0, 0, 0], [0, 0, 0], gm=0.0), 0.0, 1.0)
+    b = _rocking(_nav([R0, 0, 0], [0, 0, 0], gm=0.0), 0.0, 1.0)
+    a.propagate(None, None, 3.0, 0.0)
+    for k in range(21, 61):
+        b.propagate(None, None, k * DT, 0.0)
+    assert b.t == pytest.approx(a.t)
+    assert np.allclose(a.P, b.P, rtol=1e-9, atol=1e-12)
+    assert np.allclose(a.q, b.q, atol=1e-12) and np.allclose(a.v, b.v, atol=1e-9)
+
+
 def test_the_uplink_is_the_nominal_truth_plus_the_documented_error():
     """config/fsw/phoenix_uplink.yaml must follow the nominal scenario's initial state:
     regenerate it with scripts/make_uplink.py when the entry state changes."""
