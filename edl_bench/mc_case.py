@@ -160,13 +160,27 @@ def constraints(path: str):
     return _load(_constraints, path)
 
 
+def portable_files(files: dict[str, str], dispersions: Path) -> dict[str, str]:
+    """The files a case swapped in (a wind profile), relative to the dispersion file's
+    directory, as its options are written: the same row whichever copy of the inputs the
+    campaign flies (edl_bench.mc_store: each campaign its own)."""
+    base = Path(dispersions).resolve().parent
+    return {k: os.path.relpath(Path(v).resolve(), base) for k, v in files.items()}
+
+
+def resolved_files(files: dict[str, str], dispersions: Path) -> dict[str, str]:
+    """portable_files undone: absolute paths beside the campaign's dispersion file."""
+    base = Path(dispersions).resolve().parent
+    return {k: str((base / v).resolve()) for k, v in files.items()}
+
+
 def input_columns(disp, applied) -> dict[str, Any]:
     row: dict[str, Any] = {}
     for r in disp.rows:
         row[f"in_{r.name}"] = applied.draws.get(r.name)
         row[f"applied_{r.name}"] = bool(applied.applied.get(r.name, False))
     row["edits_json"] = json.dumps(json_safe(applied.edits), sort_keys=True)
-    row["files_json"] = json.dumps(applied.files, sort_keys=True)
+    row["files_json"] = json.dumps(portable_files(applied.files, disp.path), sort_keys=True)
     row["not_applied_json"] = json.dumps(applied.not_applied, sort_keys=True)
     return row
 

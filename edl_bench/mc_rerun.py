@@ -49,7 +49,7 @@ def rerun_case(
         notes.append("files changed since the campaign: " + ", ".join(changed_files(man)))
     if recorded is not None and recorded.get("edits_json") is not None:
         rec_edits = json.loads(recorded["edits_json"])
-        rec_files = json.loads(recorded["files_json"])
+        rec_files = mc_case.resolved_files(json.loads(recorded["files_json"]), disp.path)
         if rec_edits != json_safe(applied.edits) or rec_files != applied.files:
             notes.append(
                 "the dispersions drawn now differ from the recorded ones: flying the recorded edits"

@@ -1,6 +1,13 @@
 """A Monte Carlo campaign's directory (see edl_bench.mc): its manifest (mc.json: scenario,
 seed, cases, the files and their hashes), one row per case (cases/case_NNNNNN.json, written
-atomically as each case finishes) and the merged table (results.parquet, pyarrow)."""
+atomically as each case finishes) and the merged table (results.parquet, pyarrow).
+
+The campaign flies a frozen copy of its inputs: at the start the whole config/ tree is
+copied to DIR/inputs/config (under 1 MB) and the manifest names the copies, so editing
+config/ while a campaign runs, or between its resumes, changes none of its cases (the
+scenario's and the dispersions' relative references resolve inside the copy). A scenario,
+dispersion or constraint file outside config/ is named where it is, and a resume refuses
+to go on if its content changed (changed_files)."""
 
 from __future__ import annotations
 
@@ -66,21 +73,27 @@ def new_manifest(
     constraints: Path,
     bags: bool,
 ) -> dict:
-    from edl_bench.scenario import scenario_path
+    from edl_bench.scenario import CONFIG_DIR, scenario_path
 
     spath = scenario_path(scenario).resolve()
-    files = _spec_files(spath)
     inputs = Path(out) / "inputs"
     inputs.mkdir(parents=True, exist_ok=True)
-    shutil.copy2(dispersions, inputs / Path(dispersions).name)
-    shutil.copy2(constraints, inputs / Path(constraints).name)
+    frozen = inputs / "config"
+    shutil.copytree(CONFIG_DIR, frozen, dirs_exist_ok=True)
+
+    def copy_of(p: Path) -> Path:
+        p = Path(p).resolve()
+        return frozen / p.relative_to(CONFIG_DIR) if p.is_relative_to(CONFIG_DIR) else p
+
+    spath, dispersions, constraints = copy_of(spath), copy_of(dispersions), copy_of(constraints)
+    files = _spec_files(spath)
     return {
         "format": FORMAT,
         "scenario": str(spath),
         "seed": int(seed),
         "cases": int(cases),
-        "dispersions": str(Path(dispersions).resolve()),
-        "constraints": str(Path(constraints).resolve()),
+        "dispersions": str(dispersions),
+        "constraints": str(constraints),
         "bags": bool(bags),
         "files": files,
         "sha256": {k: _sha256(Path(v)) for k, v in files.items()}

@@ -69,6 +69,20 @@ def first(cluster, tmp_path_factory) -> Path:
     return out
 
 
+def test_the_campaign_flies_a_frozen_copy_of_its_inputs(first):
+    """Every file a case reads is in DIR/inputs/config, copied at the start: an edit of
+    config/ while the campaign runs (or between resumes) changes none of its cases."""
+    from edl_bench.mc_store import changed_files
+
+    man = json.loads((first / "mc.json").read_text())
+    frozen = (first / "inputs" / "config").resolve()
+    named = [man["scenario"], man["dispersions"], man["constraints"], *man["files"].values()]
+    assert all(Path(p).resolve().is_relative_to(frozen) for p in named), named
+    assert changed_files(man) == []
+    # the dispersions' own references (the wind profiles) resolve inside the copy too
+    assert (frozen / "winds" / "tke.yaml").is_file()
+
+
 def test_the_table_has_a_row_per_case_with_inputs_figures_and_constraints(first):
     t = pq.read_table(first / "results.parquet").to_pydict()
     assert t["case"] == list(range(CASES))
