@@ -14,7 +14,7 @@ summary.json + logs/): `drop_bench` / `drop_inprocess` / `drop_inprocess_again` 
 paper's first verification case, on the bench as real processes over DDS, and twice in one
 process), `scripted_inprocess` (the truth flown by the scripted timeline),
 `nominal_inprocess` / `nominal_bench` (the closed-loop nominal EDL; the in-process one also
-writes a checkpoint at mortar fire)."""
+writes checkpoints at mortar fire and radar lock)."""
 
 from __future__ import annotations
 
@@ -59,9 +59,12 @@ def scripted_inprocess(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="session")
 def nominal_inprocess(tmp_path_factory) -> Path:
-    """Also writes a checkpoint at mortar fire (checkpoints leave a run unchanged:
-    tests/integration/test_checkpoint.py), for the tail tests."""
-    return run_scenario(tmp_path_factory, "nominal", "inprocess", "--checkpoint-at", "mortar_fire")
+    """Also writes checkpoints at mortar fire and after the radar's lock (checkpoints leave
+    a run unchanged: tests/integration/test_checkpoint.py), for the tail tests and the
+    flight computer's warm restart."""
+    return run_scenario(
+        tmp_path_factory, "nominal", "inprocess", "--checkpoint-at", "mortar_fire,radar_lock"
+    )
 
 
 @pytest.fixture(scope="session")

@@ -84,13 +84,10 @@ FSW_PLAN, FSW_KILL_T, FSW_DOWN_S = "nominal_fsw_node_restart", 915.0, 2.0
 
 
 @pytest.fixture(scope="module")
-def fsw_restarted(tmp_path_factory):
-    base = tmp_path_factory.mktemp("fswkill")
-    res = run_edl(["run", "--mode", "inprocess", "--out", str(base / "c"), "--no-report",
-                   "--checkpoint-at", "radar_lock"])  # fmt: skip
-    assert res.returncode == 0, res.stderr[-3000:]
-    out = base / "run"
-    res = run_edl(["run", "--from", str(base / "c/checkpoints/radar_lock"), "--faults", FSW_PLAN,
+def fsw_restarted(tmp_path_factory, nominal_inprocess):
+    out = tmp_path_factory.mktemp("fswkill") / "run"
+    ckpt = nominal_inprocess / "checkpoints" / "radar_lock"
+    res = run_edl(["run", "--from", str(ckpt), "--faults", FSW_PLAN,
                    "--pacing", "realtime", "--rate", str(RATE), "--out", str(out),
                    "--no-report"])  # fmt: skip
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]

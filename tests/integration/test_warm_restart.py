@@ -16,8 +16,6 @@ from pathlib import Path
 import pytest
 
 from edl_bench import checkpoints as ckpts
-from edl_bench.cores import validate
-from edl_bench.inprocess import run_inprocess
 from edl_core import checkpoint as ck
 from fsw_node.navigation import Navigator
 
@@ -29,12 +27,8 @@ V_MIN, V_MAX, H_MAX = 1.4, 3.0, 1.0
 
 
 @pytest.fixture(scope="module")
-def radar_lock(tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("warm")
-    spec = validate("nominal", 0)
-    writer = ckpts.Writer(out, ["radar_lock"], spec, 0)
-    run_inprocess(spec, 0, None, checkpoints=writer)
-    return writer.written["radar_lock"]
+def radar_lock(nominal_inprocess) -> Path:
+    return nominal_inprocess / "checkpoints" / "radar_lock"
 
 
 def _fly(ckpt: Path, record: Path, old_rules: bool = False):
