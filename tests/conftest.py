@@ -8,6 +8,9 @@ here, so `-m bench`, `-m "not bench"` and the like select tiers):
 
 Tests marked `slow` are the expensive end of a tier (the nominal on the bench, closed-loop
 descent cases); `make test` runs them, `make test-fast` deselects them (-m "not slow").
+Tests marked `realtime` are paced on the wall clock: `make test` runs every other test on
+two workers (pytest-xdist, one file to a worker at a time), then these alone, serially,
+so that their timing figures are taken on a quiet machine.
 
 Session fixtures run each scenario once and share the output directory (bag +
 summary.json + logs/): `drop_bench` / `drop_inprocess` / `drop_inprocess_again` (the

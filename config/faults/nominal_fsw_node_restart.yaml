@@ -22,7 +22,7 @@ faults:
     duration: {value: 2.0, unit: s, source: "E: a processor reset and warm restart"}
     params: {node: fsw_node}
 expect:
-  - {event: fault_warm_restart, source: fsw, after: fsw_kill, within: {value: 20.0, unit: s, source: "E: the reset plus the process's start over DDS at x2"}}
+  - {event: fault_warm_restart, source: fsw, after: fsw_kill, within: {value: 20.0, unit: s, source: "E: the reset plus the process's start over DDS (2-4 s of wall time) at up to x4"}}
   - {no_event: fault_fsw_exception}
   - {event: lander_separation, source: fsw, after: fsw_kill}
   - {figure: separation_agl_m, min: {value: 800.0, unit: m, source: "E: near the 940 m trigger"}, max: {value: 1000.0, unit: m, source: "E: near the 940 m trigger"}}

@@ -38,6 +38,7 @@ def test_the_bench_from_a_checkpoint_equals_the_in_process_tail(written, tmp_pat
     assert "from checkpoint" in log and "fsw at cycle 1290" in log
 
 
+@pytest.mark.realtime
 def test_the_bench_from_a_checkpoint_in_real_time(written, tmp_path):
     out = _bench_from(written, tmp_path / "rt", "--pacing", "realtime", "--rate", str(RATE))
     rt, ls = summary(out), summary(written)

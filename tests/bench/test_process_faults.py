@@ -11,12 +11,17 @@ import json
 import pytest
 from _bench import run_edl, summary
 
+from edl_bench.checkpoints import Writer
+from edl_bench.cores import validate
 from edl_bench.faults import fault_records
+from edl_bench.inprocess import run_inprocess
 from edl_ros import convert
 from edl_ros.bag import read_messages
 from edl_ros.topics import by_name
 
-RATE = 2.0
+pytestmark = pytest.mark.realtime  # timing on a quiet machine (Makefile)
+
+RATE = 3.0  # sim s per wall s: a restart's start-up (2-4 s of wall time) then costs 6-12 s
 PLAN = "drop_radar_node_restart"
 KILL_T, DOWN_S, DT = 40.0, 5.0, 0.05  # the plan's onset and duration [s], the cycle
 
@@ -79,15 +84,20 @@ def test_a_process_fault_in_lockstep_or_in_process_is_refused(tmp_path, how):
 
 
 # fsw_node killed on the parachute and restarted warm (config/faults/nominal_fsw_node_restart:
-# the nominal from a checkpoint after the radar's lock, at x2)
+# the nominal from a checkpoint after the radar's lock)
 FSW_PLAN, FSW_KILL_T, FSW_DOWN_S = "nominal_fsw_node_restart", 915.0, 2.0
 
 
 @pytest.fixture(scope="module")
-def fsw_restarted(tmp_path_factory, nominal_inprocess):
-    out = tmp_path_factory.mktemp("fswkill") / "run"
-    ckpt = nominal_inprocess / "checkpoints" / "radar_lock"
-    res = run_edl(["run", "--from", str(ckpt), "--faults", FSW_PLAN,
+def fsw_restarted(tmp_path_factory):
+    """The nominal flown in process (no bag) to a checkpoint after the radar's lock, then
+    the plan on the bench from it."""
+    base = tmp_path_factory.mktemp("fswkill")
+    spec = validate("nominal", 0)
+    writer = Writer(base, ["radar_lock"], spec, 0)
+    run_inprocess(spec, 0, None, checkpoints=writer)
+    out = base / "run"
+    res = run_edl(["run", "--from", str(writer.written["radar_lock"]), "--faults", FSW_PLAN,
                    "--pacing", "realtime", "--rate", str(RATE), "--out", str(out),
                    "--no-report"])  # fmt: skip
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]

@@ -8,6 +8,8 @@ from __future__ import annotations
 import pytest
 from _bench import run_edl, summary
 
+pytestmark = pytest.mark.realtime  # timing on a quiet machine (Makefile)
+
 RATE = 2.0
 # A command that misses its cycle acts one cycle late; the drop's one trigger (separation
 # at 940 m of radar altitude) then moves by the cycles lost around it. Tolerances stated
