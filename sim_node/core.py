@@ -310,9 +310,18 @@ class TruthSim(Sensing):
         tf[which] = t
         self._t_fine = tuple(tf)
 
+    def _anchored(self) -> bool:
+        """A line joins a body resting on the ground to one still in the air: the
+        parachute on its lines with the backshell landed. With its anchor held by the
+        ground, the light end of the train has modes that the 25 ms step does not resolve
+        (without fine steps the parachute's state diverged in 21 of 2000 Monte Carlo cases
+        of seed 1, all with a light parachute: docs/mc/README.md)."""
+        g = self.train.grounded
+        return bool(g) and any((ln.body_a in g) != (ln.body_b in g) for ln in self.train.lines)
+
     def _substeps(self, t: float | None = None) -> int:
         if self.train.lines:
-            if self._fine(self.t if t is None else t):
+            if self._fine(self.t if t is None else t) or self._anchored():
                 return self.substeps_fine
             return self.substeps_parachute
         return self.substeps_vacuum if self._q_end < self.vacuum_q else self.substeps_free
