@@ -111,6 +111,37 @@ def pack(
     return y, M
 
 
+def refresh_body(M: dyn.Model, train: Train, i: int, v: Vehicle) -> None:
+    """Write body i of `train` (its mass properties changed, its name, parts and the
+    state vector's layout not) into M in place, and reset what pack starts from (the
+    junction's warm start and counters, the lines all on, the external wrenches): M is then
+    equal to the model pack() would build for the train."""
+    b = train.bodies[i]
+    M.b_rigid[i] = 1 if b.rigid else 0
+    M.b_gnd[:] = [1 if x.name in train.grounded else 0 for x in train.bodies]
+    M.b_mass[i] = b.mass
+    M.b_air_vol[i] = b.air_volume
+    M.b_air_lat[i] = b.air_lateral
+    M.b_air_pt[i] = np.asarray(b.air_point, float)
+    M.b_J[i] = b.J
+    M.b_Jinv[i] = np.linalg.inv(b.J)
+    M.b_aero[i] = b.aero_kind
+    M.b_aero_par[i] = b.aero_par
+    M.b_aero_pt[i] = np.asarray(b.aero_point, float)
+    for j, ln in enumerate(train.lines):
+        if train.index(ln.body_a) == i:
+            M.l_pa[j] = ln.point_a - b.cg if b.rigid else 0.0
+        if train.index(ln.body_b) == i:
+            M.l_pb[j] = ln.point_b - b.cg if b.rigid else 0.0
+    if train.carrier_of("lander") == i:
+        M.imu_pos[:] = v.imu_position - b.cg
+    M.b_fext[:] = 0.0
+    M.b_mext[:] = 0.0
+    M.l_on[:] = 1
+    M.jn_p[:] = 0.0
+    M.jn_stat[:] = 0
+
+
 def unpack(y: np.ndarray, M: dyn.Model, train: Train) -> tuple[Train, np.ndarray]:
     """The train with its states read back from y, and the IMU accumulators."""
     states = []

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import copy
 import math
+from dataclasses import replace
 
 import numpy as np
 
@@ -29,7 +30,7 @@ from . import dynamics as dyn
 from . import events as ev
 from . import ground
 from .aero_tables import ParachuteAero, load_parachute_aero
-from .assembly import pack, unpack
+from .assembly import pack, refresh_body, unpack
 from .atmosphere import Atmosphere
 from .imu import ImuModel, ImuParams
 from .initial import InitialState, initial_train
@@ -165,13 +166,18 @@ class TruthSim(Sensing):
         if hasattr(self, "model"):
             self._jn_total += self.model.jn_stat
         self.train = train
+        self.y, self.model = pack(train, aux, self.env, self.vehicle, self.pc_aero)
+        self._reset_solver()
+
+    def _reset_solver(self) -> None:
+        """What a new model starts from: no slack seen, no cached stop mode or wrench, the
+        step's scratch and diagnostics zero, the wrenches set again."""
         self._slack_seen = 0
         self._stop_cache = None
         self._wrench_key = None
-        self.y, self.model = pack(train, aux, self.env, self.vehicle, self.pc_aero)
         self.yprev = np.zeros_like(self.y)
-        self.diag_b = np.zeros((len(train.bodies), dyn.N_DIAG_BODY))
-        self.diag_l = np.zeros((len(train.lines), 3))
+        self.diag_b = np.zeros((len(self.train.bodies), dyn.N_DIAG_BODY))
+        self.diag_l = np.zeros((len(self.train.lines), 3))
         self._set_wrenches()
 
     def _unpacked(self) -> tuple[Train, np.ndarray]:
@@ -469,14 +475,17 @@ class TruthSim(Sensing):
         scale = (part.mass - dm) / part.mass
         part.mass -= dm
         part.J = part.J * scale  # propellant spread like the dry mass (estimate)
-        tr, aux = self._unpacked()
-        i = tr.carrier_of("lander")
-        old = tr.bodies[i]
+        i = self.train.carrier_of("lander")
+        old = self.train.bodies[i]
         aero = "lander" if old.parts == ("lander",) else "backshell_lander"
-        bodies = list(tr.bodies)
+        bodies = list(self.train.bodies)
         bodies[i] = self.vehicle.capsule_body(old.name, old.parts, aero)
-        tr.bodies = bodies
-        self._repack(tr, aux)
+        # The same model as a repack of the train would give (the state vector is
+        # unchanged), written in place: only the lander's rows change (assembly.refresh_body).
+        self.train = replace(self.train, bodies=bodies)
+        self._jn_total += self.model.jn_stat
+        refresh_body(self.model, self.train, i, self.vehicle)
+        self._reset_solver()
 
     def _check_entry(self) -> None:
         if self.entered or self.kind != "entry":

@@ -1,0 +1,77 @@
+"""The engines' propellant use updates the lander's rows of the truth model in place
+(sim_node.assembly.refresh_body) instead of packing the whole train again at every
+powered-descent cycle. The in-place model must equal the one pack() builds, buffer for
+buffer and to the last bit, also when the solver state it resets has moved."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from edl_bench.cores import make_sim
+from edl_bench.scenario import load_scenario
+from sim_node.assembly import pack, refresh_body
+
+
+def _lighter(sim, dm: float):
+    part = sim.vehicle.parts["lander"]
+    scale = (part.mass - dm) / part.mass  # as TruthSim._burn
+    part.mass -= dm
+    part.J = part.J * scale
+    i = sim.train.carrier_of("lander")
+    old = sim.train.bodies[i]
+    bodies = list(sim.train.bodies)
+    aero = "lander" if old.parts == ("lander",) else "backshell_lander"
+    bodies[i] = sim.vehicle.capsule_body(old.name, old.parts, aero)
+    return dataclasses.replace(sim.train, bodies=bodies), i
+
+
+def test_refresh_equals_pack_after_a_burn():
+    sim = make_sim(load_scenario("drop"), 0)
+    for _ in range(3):
+        sim.advance()
+    M = sim.model
+    # dirty what a new model starts from
+    M.jn_p[:] = 1.5
+    M.jn_stat[:] = 7
+    M.l_on[:] = 0
+    M.b_fext[:] = 3.0
+    train, i = _lighter(sim, 2.5)
+    states, aux = sim._unpacked()[0].states, sim._unpacked()[1]
+    y_ref, M_ref = pack(train.with_states(states), aux, sim.env, sim.vehicle, sim.pc_aero)
+    assert M.b_mass[i] != M_ref.b_mass[i]  # the test sees a change
+    refresh_body(M, train, i, sim.vehicle)
+    assert np.array_equal(M.lay, M_ref.lay)
+    assert M.fb.tobytes() == M_ref.fb.tobytes()
+    assert M.ib.tobytes() == M_ref.ib.tobytes()
+    assert y_ref.tobytes() == sim.y.tobytes()
+
+
+def test_powered_cycles_match_a_repacked_twin():
+    """Two drops, one burning through refresh_body and one through a full repack, stay
+    equal to the last bit over powered cycles."""
+    a = make_sim(load_scenario("drop"), 0)
+    b = make_sim(load_scenario("drop"), 0)
+
+    def burn_repack(sim=b):
+        if sim.propellant <= 0 or not sim.engine_duty.any():
+            return
+        dm = min(sim.vehicle.engines.mass_flow(sim.engine_duty) * sim.dt, sim.propellant)
+        sim.propellant -= dm
+        train, _ = _lighter(sim, dm)
+        tr, aux = sim._unpacked()
+        sim._repack(dataclasses.replace(train, states=tr.states), aux)
+
+    b._burn = burn_repack
+    duty = np.full(a.vehicle.engines.n, 0.6)
+    for sim in (a, b):
+        sim.engine_duty = duty.copy()
+        sim._wrench_key = None
+        sim._set_wrenches()
+    for _ in range(40):
+        a.advance()
+        b.advance()
+    assert a.propellant < a.vehicle.propellant
+    assert a.y.tobytes() == b.y.tobytes()
+    assert a.model.fb.tobytes() == b.model.fb.tobytes()
