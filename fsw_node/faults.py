@@ -12,7 +12,6 @@ while it persists, so a long outage does not flood the event stream.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 
 import numpy as np
 
@@ -26,8 +25,14 @@ MAX_IMU_INTERVAL_CYCLES = 5
 
 
 def _finite(*vals) -> bool:
+    """Every element of every value (numbers, arrays, sequences) is finite."""
     for v in vals:
-        for x in np.ravel(v):
+        if isinstance(v, float | int):
+            if not math.isfinite(v):
+                return False
+            continue
+        xs = v.ravel().tolist() if isinstance(v, np.ndarray) else np.ravel(v).tolist()
+        for x in xs:
             if not math.isfinite(x):
                 return False
     return True
@@ -112,7 +117,10 @@ def check_radar(
     if radar.cycle != k:
         return None, [("radar_stale", f"radar output of cycle {radar.cycle} in cycle {k}")]
     faults: list[Fault] = []
-    r = replace(radar, velocity=np.asarray(radar.velocity, float).copy())
+    # a shallow copy (as dataclasses.replace, without re-running the constructor)
+    r = object.__new__(RadarOut)
+    r.__dict__.update(radar.__dict__)
+    r.velocity = np.asarray(radar.velocity, float).copy()
     if r.altitude_valid and not (math.isfinite(r.altitude) and 0.0 <= r.altitude <= max_alt):
         faults.append(
             (

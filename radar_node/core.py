@@ -181,10 +181,14 @@ class Radar:
     def off(self, cycle: int, t: float) -> RadarOut:
         """The output of a cycle with the radar unpowered: it needs no truth geometry, so
         a caller that knows the power relay is open may skip building the snapshot."""
-        for tr in self.trackers:
-            tr.power_off()
-        self.powered, self.last_update_t = False, None
-        self.held = self._blank(math.nan)
+        if self.powered or not getattr(self, "_reset", False):
+            # the power relay opened (or the first cycle): trackers off, nothing held.
+            # Unpowered, nothing changes them (measure powers the radar on first).
+            for tr in self.trackers:
+                tr.power_off()
+            self.powered, self.last_update_t = False, None
+            self.held = self._blank(math.nan)
+            self._reset = True
         return RadarOut(
             cycle, t, False, RadarMode.OFF, self._blank(math.inf), detail="radar not powered"
         )
@@ -196,7 +200,7 @@ class Radar:
         if not self.powered:
             for tr in self.trackers:
                 tr.power_on()
-            self.powered = True
+            self.powered, self._reset = True, False
         fresh = (
             self.last_update_t is None
             or truth.t - self.last_update_t >= p.measurement_period - TIME_TOL

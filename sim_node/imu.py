@@ -3,7 +3,7 @@
 Input: the ideal accumulated increments of one lock-step cycle (sim_node.dynamics integrates
 the specific force and the body rate at the IMU's mounting point, in IMU axes, over the
 cycle: ``delta_v`` [m/s], ``delta_angle`` [rad]). Output: the same ImuSample with the
-errors of a strapdown unit, applied per axis in this order (a pipeline, one method each):
+errors of a strapdown unit, applied per axis in this order:
 
 1. scale factor:   (1 + s) * ideal                  s ~ N(0, sigma_s), drawn at turn-on
 2. bias:           + b * dt                          b ~ N(0, sigma_b), drawn at turn-on
@@ -24,7 +24,7 @@ normal deviates per cycle, so a run is reproducible from its seed.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -91,49 +91,37 @@ class ImuParams:
 
 
 class _Triad:
-    """Turn-on errors and the carried quantisation remainder of one sensor triad."""
+    """Turn-on errors of one sensor triad: scale factors and biases, drawn once."""
 
     def __init__(self, e: SensorErrors, rng: np.random.Generator):
         self.e = e
         self.scale = e.scale_factor_sigma * rng.standard_normal(3)
         self.bias = e.bias_sigma * rng.standard_normal(3)
-        self.residual = np.zeros(3)
-
-    def scale_factor(self, x: np.ndarray) -> np.ndarray:
-        return (1.0 + self.scale) * x
-
-    def add_bias(self, x: np.ndarray, dt: float) -> np.ndarray:
-        return x + self.bias * dt
-
-    def add_random_walk(self, x: np.ndarray, dt: float, z: np.ndarray) -> np.ndarray:
-        return x + self.e.random_walk * math.sqrt(dt) * z
-
-    def saturate(self, x: np.ndarray, dt: float) -> np.ndarray:
-        lim = self.e.range * dt
-        return np.clip(x, -lim, lim)
-
-    def quantise(self, x: np.ndarray) -> np.ndarray:
-        q = self.e.quantum
-        if q <= 0.0:
-            return x
-        total = self.residual + x
-        out = np.round(total / q) * q
-        self.residual = total - out
-        return out
-
-    def measure(self, x: np.ndarray, dt: float, z: np.ndarray) -> np.ndarray:
-        y = self.add_random_walk(self.add_bias(self.scale_factor(x), dt), dt, z)
-        return self.quantise(self.saturate(y, dt))
 
 
 class ImuModel:
-    """Errors of a strapdown IMU applied to the ideal per-cycle increments."""
+    """Errors of a strapdown IMU applied to the ideal per-cycle increments.
+
+    The two triads' errors are drawn as _Triad describes them (accelerometer first); the
+    per-cycle model runs on both at once as 6-vectors (accelerometer 0..2, gyro 3..5):
+    scale factor, bias, random walk, saturation, then quantisation with the remainder
+    carried to the next cycle."""
 
     def __init__(self, params: ImuParams, seed: int = 0):
         self.p = params
         self.rng = seeds.rng(seed, "imu")
         self.accel = _Triad(params.accel, self.rng)
         self.gyro = _Triad(params.gyro, self.rng)
+        a, g = params.accel, params.gyro
+        self._gain = 1.0 + np.concatenate([self.accel.scale, self.gyro.scale])
+        self._bias = np.concatenate([self.accel.bias, self.gyro.bias])
+        self._walk = np.repeat([a.random_walk, g.random_walk], 3)
+        self._range = np.repeat([a.range, g.range], 3)
+        q = np.repeat([a.quantum, g.quantum], 3)
+        self._quantised = q > 0.0
+        self._q = np.where(self._quantised, q, 1.0)
+        self._all_quantised = bool(self._quantised.all())
+        self.residual = np.zeros(6)
 
     @classmethod
     def from_file(cls, path: str | Path, seed: int = 0) -> ImuModel:
@@ -144,7 +132,18 @@ class ImuModel:
         the first cycle) or an invalid sample passes through unchanged."""
         if not ideal.valid or ideal.dt <= 0.0:
             return ideal
+        dt = ideal.dt
         z = self.rng.standard_normal(6)
-        dv = self.accel.measure(np.asarray(ideal.delta_v, float), ideal.dt, z[:3])
-        da = self.gyro.measure(np.asarray(ideal.delta_angle, float), ideal.dt, z[3:])
-        return replace(ideal, delta_v=dv, delta_angle=da)
+        x = np.concatenate([np.asarray(ideal.delta_v, float), np.asarray(ideal.delta_angle, float)])
+        y = self._gain * x + self._bias * dt  # scale factor, bias
+        y = y + self._walk * math.sqrt(dt) * z  # random walk
+        lim = self._range * dt
+        y = np.clip(y, -lim, lim)  # saturation
+        total = self.residual + y  # quantisation with the carried remainder
+        out = np.round(total / self._q) * self._q
+        if self._all_quantised:
+            self.residual = total - out
+        else:
+            out = np.where(self._quantised, out, y)
+            self.residual = np.where(self._quantised, total - out, self.residual)
+        return ImuSample(ideal.cycle, ideal.t, dt, out[:3], out[3:], ideal.valid)
