@@ -43,7 +43,7 @@ def skew(v: np.ndarray) -> np.ndarray:
 
 def dcm_from_quat(q: np.ndarray) -> np.ndarray:
     """Rotation matrix (body -> reference) of a unit quaternion (x, y, z, w)."""
-    x, y, z, w = (float(c) for c in q)
+    x, y, z, w = q.tolist() if isinstance(q, np.ndarray) else (float(c) for c in q)
     return np.array(
         [
             [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - z * w), 2.0 * (x * z + y * w)],
@@ -122,10 +122,12 @@ def quat_from_rotvec(phi: np.ndarray) -> np.ndarray:
 
 def rotation_vector(R: np.ndarray) -> np.ndarray:
     """Rotation vector [rad] (axis times angle) of a rotation matrix."""
-    c = np.clip(0.5 * (np.trace(R) - 1.0), -1.0, 1.0)
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = np.asarray(R, float).tolist()
+    # the trace summed in np.trace's order; the clip as np.clip's (a NaN passes through)
+    c = min(max(0.5 * ((r00 + r11) + r22 - 1.0), -1.0), 1.0)
     ang = float(np.arccos(c))
-    v = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
-    s = np.linalg.norm(v)
+    v = np.array([r21 - r12, r02 - r20, r10 - r01])
+    s = norm(v)
     if s < _SMALL_SINE:
         if ang < 1e-6:
             return 0.5 * v

@@ -38,6 +38,7 @@ import numpy as np
 
 from edl_core.names import FswPhase
 from edl_core.params import inertia_tensor
+from edl_core.rotation import cross
 
 from .control_model import (
     axis_groups,
@@ -184,7 +185,7 @@ class DescentControl:
             w_cmd *= self.p["max_slew_rate"] / nw
         alpha = self.kd * (w_cmd - w)
         alpha[0] = 0.0  # roll left free
-        torque = J @ alpha + np.cross(w, J @ w)
+        torque = J @ alpha + cross(w, J @ w)
         return torque[1:3], float(np.linalg.norm(phi))
 
     def _roll_damping(self, w: np.ndarray, J: np.ndarray, dt: float) -> np.ndarray:

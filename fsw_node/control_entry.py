@@ -29,10 +29,12 @@ body axes (positive = the vehicle must turn positively about that axis).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from edl_core.params import inertia_tensor
-from edl_core.rotation import rotation_vector
+from edl_core.rotation import cross, norm, rotation_vector
 
 from .control_model import (
     axis_groups,
@@ -94,6 +96,7 @@ class EntryAttitudeControl:
             * self.min_on
             / np.diag(self.J)
         )
+        self._J_diag = np.diag(self.J).copy()
         self.last: dict = {}
 
     def attitude_error(self, nav: NavState) -> np.ndarray:
@@ -101,14 +104,14 @@ class EntryAttitudeControl:
         R = body_dcm(nav.q_body_mci)
         if not self.in_atmosphere:
             return rotation_vector(R.T @ self.R_hold)
-        v_air = np.asarray(nav.v_mci) - np.cross(self.omega_mars, nav.r_mci)
+        v_air = np.asarray(nav.v_mci) - cross(self.omega_mars, nav.r_mci)
         return pointing_error(R.T @ v_air)
 
     def update(self, nav: NavState, dt: float) -> list[float]:
         """One cycle: 8 RCS on-times [s] in 0..dt from the navigation state."""
         if self.R_hold is None:
             self.R_hold = body_dcm(nav.q_body_mci)
-        if not self.in_atmosphere and np.linalg.norm(nav.f_body) > self.drag_threshold:
+        if not self.in_atmosphere and norm(nav.f_body) > self.drag_threshold:
             self.in_atmosphere = True
         theta = self.attitude_error(nav)
         w = np.asarray(nav.w_body, float)
@@ -116,17 +119,21 @@ class EntryAttitudeControl:
             db, rate_db = self.db_atm, self.rate_db_atm
         else:
             db, rate_db = self.db_vac, self.rate_db_vac
-        dw = np.zeros(3)
+        # per axis on plain floats (the same IEEE arithmetic as on array elements)
+        ths, ws, res = theta.tolist(), w.tolist(), self._resolution.tolist()
+        target = self._target.tolist()
+        dw = [0.0, 0.0, 0.0]
         for i in range(3):
-            if not np.isnan(self._target[i]):  # a pulse train runs until its target rate
-                dw[i] = self._target[i] - w[i]
-                if abs(dw[i]) <= self._resolution[i]:
-                    dw[i], self._target[i] = 0.0, np.nan
-            if np.isnan(self._target[i]):
-                dw[i] = axis_rate_change(theta[i], w[i], db, rate_db, self.drift)
-                if abs(dw[i]) > self._resolution[i]:
-                    self._target[i] = w[i] + dw[i]
-        impulse = np.diag(self.J) * dw  # [N m s] per axis
+            if not math.isnan(target[i]):  # a pulse train runs until its target rate
+                dw[i] = target[i] - ws[i]
+                if abs(dw[i]) <= res[i]:
+                    dw[i], target[i] = 0.0, math.nan
+            if math.isnan(target[i]):
+                dw[i] = axis_rate_change(ths[i], ws[i], db, rate_db, self.drift)
+                if abs(dw[i]) > res[i]:
+                    target[i] = ws[i] + dw[i]
+        self._target = np.array(target)
+        impulse = self._J_diag * np.array(dw)  # [N m s] per axis
         on = rcs_on_times(impulse, self.groups, self.n, dt, self.min_on)
         now_on = on > 0.0
         n_on = int(np.count_nonzero(now_on))

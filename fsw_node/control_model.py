@@ -20,14 +20,15 @@ from itertools import combinations
 
 import numpy as np
 
-from edl_core.rotation import dcm_from_quat
+from edl_core.rotation import dcm_from_quat, norm
 
 AXES = ("x", "y", "z")
 
 
 def body_dcm(q: np.ndarray) -> np.ndarray:
     """Body -> MCI rotation of a navigated attitude quaternion, renormalised first."""
-    return dcm_from_quat(np.asarray(q, float) / np.linalg.norm(q))
+    q = np.asarray(q, float)
+    return dcm_from_quat(q / norm(q))
 
 
 @dataclass
@@ -130,9 +131,10 @@ def rcs_on_times(
 def pointing_error(x_des_body: np.ndarray) -> np.ndarray:
     """Rotation vector [rad] (body axes, no x component) turning body +x onto the unit
     vector `x_des_body` by the shortest path."""
-    d = np.asarray(x_des_body, float) / np.linalg.norm(x_des_body)
+    x = np.asarray(x_des_body, float)
+    d = x / norm(x)
     axis = np.array([0.0, -d[2], d[1]])  # e_x cross d
-    s = np.linalg.norm(axis)
+    s = norm(axis)
     ang = float(np.arctan2(s, d[0]))
     if s < 1e-12:
         return np.zeros(3) if d[0] > 0 else np.array([0.0, np.pi, 0.0])

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from edl_core.contract import BodyTruth
-from edl_core.rotation import dcm_from_quat
+from edl_core.rotation import cross, dcm_from_quat, norm
 
 from .geometry import disk_range_in_beam, ray_sphere
 from .parameters import RadarParams
@@ -72,12 +72,10 @@ class Scene:
         R = dcm_from_quat(carrier.orientation_enu)  # body -> ENU
         rho = self.p.mount_position - np.asarray(carrier.cg_station)  # antenna rel. CG, body
         p_ant = np.asarray(carrier.position_enu, float) + R @ rho
-        v_ant = np.asarray(carrier.velocity_enu, float) + R @ np.cross(
-            self._rel_rate(carrier, R), rho
-        )
+        v_ant = np.asarray(carrier.velocity_enu, float) + R @ cross(self._rel_rate(carrier, R), rho)
         r = p_ant - self.centre_enu
-        rate = float(np.linalg.norm(carrier.angular_velocity))
-        return Pose(p_ant, v_ant, R @ self.p.mount_dcm, rate, r / np.linalg.norm(r))
+        rate = norm(carrier.angular_velocity)
+        return Pose(p_ant, v_ant, R @ self.p.mount_dcm, rate, r / norm(r))
 
     def point_velocity(self, b: BodyTruth, q: np.ndarray) -> np.ndarray:
         """Ground-relative velocity [m/s, ENU] of the point q [m, ENU] fixed to body b."""

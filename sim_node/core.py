@@ -25,6 +25,7 @@ import numpy as np
 
 from edl_core.contract import Command, Event, ImuSample, Touchdown
 from edl_core.names import Ev, Pyro, Source, fault
+from edl_core.rotation import norm
 
 from . import dynamics as dyn
 from . import events as ev
@@ -490,7 +491,7 @@ class TruthSim(Sensing):
     def _check_entry(self) -> None:
         if self.entered or self.kind != "entry":
             return
-        r = np.linalg.norm(self.y[0:3])
+        r = norm(self.y[0:3])
         if r <= self.interface_radius:
             self.entered = True
             self._event(Ev.ENTRY, f"entry interface crossed (radius {r:.0f} m)")
