@@ -23,6 +23,7 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 
+from . import executors
 from .live import DEFAULT_PORT, LiveView
 from .node import msg_class, qos
 from .recorder import LogClock, reader_qos, stamp_from_cdr
@@ -80,8 +81,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         node.subscribe()
         if args.ready_file:
             Path(args.ready_file).write_text(view.url + "\n")
+        ex = executors.for_node(node)  # made once (edl_ros.executors)
         while rclpy.ok():
-            rclpy.spin_once(node, timeout_sec=0.1)
+            ex.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

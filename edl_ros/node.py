@@ -29,14 +29,14 @@ from typing import Any
 import rclpy
 import yaml
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import Executor, ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from edl_core.checkpoint import CheckpointError, read_part
 from edl_core.params import ParameterError, edited
 
-from . import convert
+from . import convert, executors
 from .bag.writer import QosSpec
 from .topics import Topic, by_name
 
@@ -126,6 +126,7 @@ class EdlNode(Node):
     def __init__(self, name: str, extra: dict[str, tuple[Any, str]] | None = None):
         super().__init__(name)
         self.interrupted_code = 130
+        self._executor: Executor | None = None
         spec: dict[str, tuple[Any, str]] = dict(COMMON)
         if self.inputs_class is not None:
             probe = self.inputs_class.parameter_descriptions()
@@ -231,7 +232,19 @@ class EdlNode(Node):
                     f"discovery incomplete after {timeout:g} s: {'; '.join(missing)}. "
                     f"Hint: {START_HINT}; {SAME_ENV_HINT}"
                 )
-            rclpy.spin_once(self, timeout_sec=0.01)
+            self.spin_once(0.01)
+
+    def spin_once(self, timeout_sec: float) -> None:
+        """Run one ready callback, or wait up to timeout_sec for one, on this node's own
+        executor, made once (edl_ros.executors: why, and which kind)."""
+        if self._executor is None:
+            self._executor = executors.for_node(self)
+        self._executor.spin_once(timeout_sec=timeout_sec)
+
+    def close_executor(self) -> None:
+        if self._executor is not None:
+            self._executor.shutdown(timeout_sec=1.0)
+            self._executor = None
 
     def run(self) -> int:  # pragma: no cover - every node defines it
         raise NotImplementedError
@@ -284,6 +297,10 @@ def run_node(make_node: Callable[[], EdlNode], args=None) -> int:
                 node.on_exit()
             except Exception as exc:  # noqa: BLE001 - report, but always shut down
                 print(f"{node.get_name()}: error while exiting: {exc}", flush=True)
+            try:
+                node.close_executor()
+            except Exception as exc:  # noqa: BLE001 - report, but always shut down
+                print(f"{node.get_name()}: error while closing its executor: {exc}", flush=True)
             node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()

@@ -24,7 +24,6 @@ import sys
 import time
 from pathlib import Path
 
-import rclpy
 from rclpy.utilities import remove_ros_args
 
 from edl_core.contract import Command, Status
@@ -66,7 +65,7 @@ class Player(EdlNode):
         while self.last_cmd < cycle:
             if time.monotonic() - self.t_progress > timeout:
                 return False
-            rclpy.spin_once(self, timeout_sec=0.01)
+            self.spin_once(timeout_sec=0.01)
         return True
 
     def run(self) -> int:
@@ -92,14 +91,14 @@ class Player(EdlNode):
             if self.bus:
                 self.pubs["frame"].publish_raw(ci.tick)
             fed += 1
-            rclpy.spin_once(self, timeout_sec=0.0)
+            self.spin_once(timeout_sec=0.0)
         last = self.inputs[fed - 1].cycle if fed else -1
         self.t_progress = time.monotonic()
         complete = not stalled and self._wait(last, END_IDLE)
         self.p_status.publish(self._status(fed, stalled))
         end = time.monotonic() + 1.0
         while time.monotonic() < end:
-            rclpy.spin_once(self, timeout_sec=0.05)
+            self.spin_once(timeout_sec=0.05)
         res = {
             "cycles_fed": fed,
             "cycles_in_bag": len(self.inputs),

@@ -45,6 +45,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.utilities import remove_ros_args
 from std_srvs.srv import Trigger
 
+from edl_ros import executors
 from edl_ros.bag import BagWriter, QosSpec, normalize_type
 from edl_ros.logclock import CLOCK_TYPE, LogClock, stamp_from_cdr
 
@@ -222,13 +223,20 @@ class Recorder(Node):
 
 def spin_until_shutdown(rec: Recorder, period_s: float = 0.05) -> None:
     """Spin until a signal, an rclpy shutdown or a shutdown request; then close the bag."""
+    ex = None
     try:
+        ex = executors.for_node(rec)  # made once (edl_ros.executors)
         while rclpy.ok() and not rec.shutdown_requested:
-            rclpy.spin_once(rec, timeout_sec=period_s)
+            ex.spin_once(timeout_sec=period_s)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
         rec.close()
+        if ex is not None:
+            try:
+                ex.shutdown(timeout_sec=1.0)
+            except Exception:  # noqa: BLE001 - the bag is closed; the context may be gone
+                pass
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -23,8 +23,6 @@ from __future__ import annotations
 
 import json
 
-import rclpy
-
 from edl_core.contract import Command, DiscreteSample, Event, ImuSample, RadarOut, Status
 from edl_ros.node import EdlNode, run_node
 from edl_ros.topics import FAULT_BUS
@@ -136,7 +134,7 @@ class FaultNode(EdlNode):
             f"running: fault plan {self.plan.name} ({len(self.plan.faults)} faults)"
         )
         while not self.done:
-            rclpy.spin_once(self, timeout_sec=0.05)
+            self.spin_once(timeout_sec=0.05)
             self._step()
         self.get_logger().info(f"sim finished; delivered {self.delivered}")
         return 0

@@ -22,8 +22,6 @@ from __future__ import annotations
 
 import json
 
-import rclpy
-
 from edl_core.contract import ImuSample, Status
 from edl_ros.node import EdlNode, run_node
 from fault_node.injector import Injector
@@ -77,7 +75,7 @@ class ProcessFaultNode(EdlNode):
         self.input("imu/increment", self._on_imu)
         self.get_logger().info(f"watching for {len(self.faults)} process fault(s)")
         while not self.done:
-            rclpy.spin_once(self, timeout_sec=0.1)
+            self.spin_once(timeout_sec=0.1)
         return 0
 
 

@@ -57,8 +57,6 @@ import json
 import time
 from pathlib import Path
 
-import rclpy
-
 from edl_core.checkpoint import CheckpointError, read_warm, write_warm
 from edl_core.contract import Command, DiscreteSample, Event, ImuSample, RadarOut, Status
 from edl_core.names import Source, fault
@@ -252,12 +250,12 @@ class FswNode(EdlNode):
             new = self._newest_imu
             fresh = new is not None and (used is None or new[0] > used)
             if new is None:
-                rclpy.spin_once(self, timeout_sec=0.05)
+                self.spin_once(timeout_sec=0.05)
                 continue
             due = self._imu_wall + self.phase * self.period if fresh else last_wall + self.period
             now = time.monotonic()
             if now < due:
-                rclpy.spin_once(self, timeout_sec=min(0.002, due - now))
+                self.spin_once(timeout_sec=min(0.002, due - now))
                 continue
             behind = int((now - due) // self.period)  # whole frames missed: not made up
             self.frames["frames_skipped"] += behind
@@ -309,7 +307,7 @@ class FswNode(EdlNode):
         if self.own_clock:
             self._run_own_clock()
         while not self.done:
-            rclpy.spin_once(self, timeout_sec=0.1)
+            self.spin_once(timeout_sec=0.1)
         if self.p_diag is not None and self.last_cmd is not None:
             self._publish_timing(self.last_cmd.t)
         self.get_logger().info(f"sim finished: {self.cycles} cycles flown")

@@ -18,8 +18,6 @@ from __future__ import annotations
 import json
 import math
 
-import rclpy
-
 from edl_core.contract import Event, RadarBeamOut, RadarOut, Status, Truth
 from edl_core.names import RadarMode
 from edl_ros.node import EdlNode, run_node
@@ -90,7 +88,7 @@ class RadarNode(EdlNode):
             self.s_truth = self.input("truth/state", self._on_truth)
         self.get_logger().info("running: measuring every truth/state cycle")
         while not self.done:
-            rclpy.spin_once(self, timeout_sec=0.1)
+            self.spin_once(timeout_sec=0.1)
         self.get_logger().info(f"sim finished: {self.cycles} measurements published")
         return 0
 

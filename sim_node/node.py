@@ -36,8 +36,6 @@ import json
 import time
 from dataclasses import replace
 
-import rclpy
-
 from edl_core.contract import Command, Status
 from edl_ros import convert, timing
 from edl_ros.node import EdlNode, run_node
@@ -146,7 +144,7 @@ class SimNode(EdlNode):
         while k not in self.commands:
             if time.monotonic() > deadline:
                 return None
-            rclpy.spin_once(self, timeout_sec=0.05)
+            self.spin_once(timeout_sec=0.05)
         return self.commands.pop(k)
 
     def clock_readers(self, n: int) -> int:
@@ -194,7 +192,7 @@ class SimNode(EdlNode):
             if self.script is not None:
                 mach, agl = sim.probe()
                 cmd = self.script.command_at(sim.cycle, sim.t, mach, agl)
-                rclpy.spin_once(self, timeout_sec=0.0)
+                self.spin_once(timeout_sec=0.0)
             else:
                 cmd = self._wait_command(sim.cycle)
             if cmd is None:
@@ -258,7 +256,7 @@ class SimNode(EdlNode):
                 if got is None and k in self.commands:
                     got = time.monotonic()
                     stats["latency"].add(got - t_pub)
-                rclpy.spin_once(self, timeout_sec=max(0.0, min(0.002, deadline - time.monotonic())))
+                self.spin_once(timeout_sec=max(0.0, min(0.002, deadline - time.monotonic())))
             if got is None and k not in self.commands:
                 counts["late_commands"] += 1
                 if self.policy == "warn":
@@ -328,7 +326,7 @@ class SimNode(EdlNode):
         """Keep serving the latched status for late readers before exiting."""
         end = time.monotonic() + seconds
         while time.monotonic() < end:
-            rclpy.spin_once(self, timeout_sec=0.05)
+            self.spin_once(timeout_sec=0.05)
 
     def on_exit(self) -> None:
         path = self.params["result_file"]
