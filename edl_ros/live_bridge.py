@@ -23,7 +23,6 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 
-from . import executors
 from .live import DEFAULT_PORT, LiveView
 from .node import msg_class, qos
 from .recorder import LogClock, reader_qos, stamp_from_cdr
@@ -81,9 +80,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         node.subscribe()
         if args.ready_file:
             Path(args.ready_file).write_text(view.url + "\n")
-        ex = executors.for_node(node)  # made once (edl_ros.executors)
+        # The global executor (not edl_ros.executors): with its own executor, of either
+        # kind, the bridge served no /clock message in tests/bench/test_live_bench.py
+        # while the recorder beside it recorded them all; not yet understood. The
+        # bridge is outside the lock-step loop, so its spinning costs the run nothing.
         while rclpy.ok():
-            ex.spin_once(timeout_sec=0.1)
+            rclpy.spin_once(node, timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

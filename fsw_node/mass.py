@@ -24,4 +24,6 @@ class MassEstimate:
             self.mass = self.m["lander_mass"]
 
     def burn(self, duties: list[float], dt: float) -> None:
+        if len(duties) == 0:  # no engine commanded (mass - 0.0 would leave it as it is)
+            return
         self.mass -= float(np.sum(duties)) * self.flow_per_duty * dt
