@@ -83,7 +83,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         # The global executor (not edl_ros.executors): with its own executor, of either
         # kind, the bridge served no /clock message in tests/bench/test_live_bench.py
         # while the recorder beside it recorded them all; not yet understood. The
-        # bridge is outside the lock-step loop, so its spinning costs the run nothing.
+        # bridge runs only with --live and is outside the lock-step loop.
         while rclpy.ok():
             rclpy.spin_once(node, timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
