@@ -41,6 +41,7 @@ from pathlib import Path
 from edl_bench.dds import DdsOptIn
 from edl_bench.harness import BenchError, Harness, read_json, ros_args
 from edl_bench.scenario import RunSpec
+from edl_ros import executors
 from edl_ros.topics import FAULT_TOPICS, TIMING_TOPICS, TOPICS
 from fault_node.plan import FaultPlan
 
@@ -110,6 +111,10 @@ def run_bench(
     checkpoint directory every node starts from (each reads its own part; `spec` and
     `seed` must be the checkpoint's: edl_bench.checkpoints.load)."""
     out = Path(out)
+    try:
+        executors.kind()  # every process reads it: refuse a bad value before starting any
+    except ValueError as exc:
+        raise BenchError(str(exc)) from None
     if plan is not None and spec.commander == "scripted":
         raise BenchError(f"fault plan {plan.name}: a scripted run has no flight software")
     if plan is not None and checkpoint is not None and not plan.process_only:

@@ -16,9 +16,11 @@ the recorded bytes are the same with either (tests/bench).
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
-from rclpy.executors import Executor, SingleThreadedExecutor
-from rclpy.node import Node
+if TYPE_CHECKING:  # rclpy is imported only where an executor is made: the launcher
+    from rclpy.executors import Executor  # checks the kind without loading it
+    from rclpy.node import Node
 
 KINDS = ("events", "single")
 
@@ -32,6 +34,8 @@ def kind() -> str:
 
 def for_node(node: Node) -> Executor:
     """A new executor of the configured kind with `node` added."""
+    from rclpy.executors import SingleThreadedExecutor
+
     if kind() == "events":
         from rclpy.experimental import EventsExecutor
 

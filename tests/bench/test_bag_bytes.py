@@ -84,3 +84,27 @@ def test_both_independent_readers_decode_every_message(bags, which):
         n_mcap[m.channel.topic] += 1
     want = {t: len(p) for t, p in bags["bench" if which == 0 else "inprocess"].items()}
     assert dict(n_rosbags) == dict(n_mcap) == want
+
+
+def test_the_wait_set_executor_gives_the_same_bytes(tmp_path_factory, bags, monkeypatch):
+    """The bench's processes spin the EventsExecutor by default; with the wait-set one
+    (EDL_EXECUTOR=single, edl_ros.executors) every payload is the same (and the default
+    run above really used the events kind: the variable is unset or 'events' there)."""
+    from _bench import run_scenario
+
+    from edl_ros import executors
+
+    assert executors.kind() == "events"
+    monkeypatch.setenv("EDL_EXECUTOR", "single")
+    single = _payloads(run_scenario(tmp_path_factory, "drop", "bench"))
+    assert set(single) == set(bags["bench"])
+    for topic, data in bags["bench"].items():
+        assert single[topic] == data, topic
+
+
+def test_an_unknown_executor_kind_is_refused(monkeypatch):
+    from edl_ros import executors
+
+    monkeypatch.setenv("EDL_EXECUTOR", "multi")
+    with pytest.raises(ValueError, match="EDL_EXECUTOR='multi'"):
+        executors.kind()

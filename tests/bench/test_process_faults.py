@@ -134,4 +134,8 @@ def test_no_command_comes_while_the_flight_computer_is_down(fsw_restarted):
         if (e := convert.decode(t.type, m.data)).name == "fault_warm_restart"
     ]
     assert len(warm) == 1 and warm[0].cycle == back
-    assert f"cycles {first_missing}-{back - 1} not flown" in warm[0].reason
+    # the record is rewritten after each frame's command goes out: a kill between the two
+    # leaves it one frame behind the last command (the restarted core flies from what it
+    # stored, and says so)
+    named = [f"cycles {k}-{back - 1} not flown" for k in (first_missing, first_missing - 1)]
+    assert any(n in warm[0].reason for n in named), warm[0].reason
