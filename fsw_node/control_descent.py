@@ -38,7 +38,7 @@ import numpy as np
 
 from edl_core.names import FswPhase
 from edl_core.params import inertia_tensor
-from edl_core.rotation import cross
+from edl_core.rotation import cross, norm
 
 from .control_model import (
     axis_groups,
@@ -77,10 +77,10 @@ def allocate_engines(
 def limit_tilt(vec_enu: np.ndarray, max_tilt: float) -> np.ndarray:
     """Unit vector along `vec_enu` with its angle from the local up limited to max_tilt."""
     v = np.asarray(vec_enu, float)
-    h = np.linalg.norm(v[:2])
+    h = norm(v[:2])
     tilt = math.atan2(h, v[2])
     if tilt <= max_tilt:
-        return v / np.linalg.norm(v)
+        return v / norm(v)
     hd = v[:2] / h
     return np.array([hd[0] * math.sin(max_tilt), hd[1] * math.sin(max_tilt), math.cos(max_tilt)])
 
@@ -127,13 +127,13 @@ class DescentControl:
         """Thrust direction (ENU) and common duty of the tip-up."""
         if self.push_enu is None:
             vh = np.asarray(nav.v_enu[:2], float)
-            if np.linalg.norm(vh) > self.p["tip_up_min_horizontal_speed"]:
+            if norm(vh) > self.p["tip_up_min_horizontal_speed"]:
                 push = -vh
             else:  # no drift: tilt further the way the thrust axis already leans
                 push = (E.T @ np.array([-1.0, 0.0, 0.0]))[:2]
-                if np.linalg.norm(push) < 1e-6:
+                if norm(push) < 1e-6:
                     push = np.array([1.0, 0.0])
-            self.push_enu = push / np.linalg.norm(push)
+            self.push_enu = push / norm(push)
         a = self.p["tip_up_tilt"]
         t_des = np.array([*(self.push_enu * math.sin(a)), math.cos(a)])
         return t_des, self.p["tip_up_throttle"]
@@ -142,7 +142,7 @@ class DescentControl:
         """Thrust direction (ENU) and thrust acceleration [m/s^2] along it."""
         p = self.p
         v = np.asarray(nav.v_enu, float)
-        V, h = float(np.linalg.norm(v)), float(nav.altitude)
+        V, h = float(norm(v)), float(nav.altitude)
         hg, vg = p["gate_altitude"], p["gate_speed"]
         if self.a_ref is None:  # planned once; at or below the gate: the hardest allowed
             a = (V * V - vg * vg) / (2.0 * (h - hg)) if h > hg else math.inf
@@ -165,11 +165,11 @@ class DescentControl:
         a_h = -p["horizontal_gain"] * v[:2]
         vert = max(g + p["vertical_gain"] * (-p["gate_speed"] - v[2]), 0.0)
         h_max = vert * math.tan(p["max_constant_velocity_tilt"])
-        nh = float(np.linalg.norm(a_h))
+        nh = float(norm(a_h))
         if nh > h_max:
             a_h = a_h * (h_max / nh)
         vec = np.array([a_h[0], a_h[1], vert])
-        t_des = vec / np.linalg.norm(vec) if vert > 0 else UP.copy()
+        t_des = vec / norm(vec) if vert > 0 else UP.copy()
         return t_des, vert
 
     # ------------------------------------------------------------------ attitude
@@ -180,13 +180,13 @@ class DescentControl:
         pointing error [rad]."""
         phi = pointing_error(-t_des_b)
         w_cmd = (self.kp / self.kd) * phi
-        nw = float(np.linalg.norm(w_cmd))
+        nw = float(norm(w_cmd))
         if nw > self.p["max_slew_rate"]:
             w_cmd *= self.p["max_slew_rate"] / nw
         alpha = self.kd * (w_cmd - w)
         alpha[0] = 0.0  # roll left free
         torque = J @ alpha + cross(w, J @ w)
-        return torque[1:3], float(np.linalg.norm(phi))
+        return torque[1:3], float(norm(phi))
 
     def _roll_damping(self, w: np.ndarray, J: np.ndarray, dt: float) -> np.ndarray:
         """RCS on-times [s] nulling the roll rate when it exceeds the deadband."""

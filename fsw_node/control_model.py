@@ -145,11 +145,11 @@ def enu_in_body(r_mci: np.ndarray, R_body_mci: np.ndarray, up_body: np.ndarray) 
     """[3, 3] columns: local east, north, up in body components. Up is the navigation's
     `up_body`; east is the spin axis cross the position (MCI) rotated into the body and
     made orthogonal to up."""
-    up = np.asarray(up_body, float) / np.linalg.norm(up_body)
+    up = np.asarray(up_body, float) / norm(up_body)
     east_mci = np.cross([0.0, 0.0, 1.0], r_mci)
-    east = R_body_mci.T @ (east_mci / np.linalg.norm(east_mci))
+    east = R_body_mci.T @ (east_mci / norm(east_mci))
     east = east - np.dot(east, up) * up
-    east /= np.linalg.norm(east)
+    east /= norm(east)
     return np.column_stack([east, np.cross(up, east), up])
 
 

@@ -16,6 +16,7 @@ import math
 import numpy as np
 
 from edl_core.contract import DiscreteSample, Event, ImuSample, RadarOut
+from edl_core.rotation import norm
 
 Fault = tuple[str, str]  # (what, reason): reported as fault_<what>
 
@@ -131,9 +132,7 @@ def check_radar(
         )
         r.altitude_valid = False
     if r.velocity_valid and not (
-        r.velocity.shape == (3,)
-        and _finite(r.velocity)
-        and float(np.linalg.norm(r.velocity)) <= max_speed
+        r.velocity.shape == (3,) and _finite(r.velocity) and float(norm(r.velocity)) <= max_speed
     ):
         faults.append(
             (

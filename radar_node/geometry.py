@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 
+from edl_core.rotation import norm
+
 # Numerical tolerance (not a physical quantity): a ray parallel to a plane to this cosine.
 _PARALLEL_COS = 1e-12
 
@@ -48,7 +50,7 @@ def ray_disk(
     if s < 0.0:
         return math.inf
     hit = p + s * d
-    return s if float(np.linalg.norm(hit - centre)) <= radius else math.inf
+    return s if float(norm(hit - centre)) <= radius else math.inf
 
 
 def disk_point_nearest_beam(
@@ -61,7 +63,7 @@ def disk_point_nearest_beam(
     h = p + s * d
     h = h - float(np.dot(h - centre, normal)) * normal
     off = h - centre
-    n = float(np.linalg.norm(off))
+    n = float(norm(off))
     if n > radius:
         off = off * (radius / n)
     return centre + off
@@ -84,7 +86,7 @@ def disk_range_in_beam(
         return s
     q = disk_point_nearest_beam(p, d, centre, normal, radius)
     v = q - p
-    rng = float(np.linalg.norm(v))
+    rng = float(norm(v))
     if rng == 0.0:
         return 0.0
     cos_off = float(np.dot(v, d)) / rng

@@ -34,7 +34,7 @@ def bad_body(b: BodyTruth) -> str:
     )
     if not np.all(np.isfinite(vals)):
         return f"truth state of '{b.name}' has a non-finite value"
-    qn = float(np.linalg.norm(b.orientation_enu))
+    qn = float(norm(b.orientation_enu))
     if abs(qn - 1.0) > QUAT_NORM_TOL:
         return f"truth quaternion of '{b.name}' not normalised (|q| = {qn:.9f})"
     return ""
@@ -98,7 +98,7 @@ class Scene:
             target, v_t = "ground", np.zeros(3)
             if math.isfinite(rng):
                 n = pose.p + rng * d - self.centre_enu
-                if -float(np.dot(d, n)) / float(np.linalg.norm(n)) < cos_max_inc:
+                if -float(np.dot(d, n)) / float(norm(n)) < cos_max_inc:
                     rng = math.inf  # grazing: no usable echo from the ground
             for b in others:
                 normal = dcm_from_quat(b.orientation_enu)[:, 0]

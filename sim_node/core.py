@@ -226,11 +226,20 @@ class TruthSim(Sensing):
             return a
         return arr
 
+    def _all_off(self, rcs, duty) -> bool:
+        """No thruster or engine on: each list empty, or as long as it must be and all
+        exact zeros (what the checked path gives for them too: zero fractions, no fault;
+        a NaN is not a zero and takes the checked path)."""
+        for vals, n in ((rcs, self.vehicle.rcs.n), (duty, self.vehicle.engines.n)):
+            if len(vals) and (len(vals) != n or any(x != 0.0 for x in vals)):
+                return False
+        return True
+
     def apply(self, cmd: Command) -> list[Event]:
         """Carry out the flight software's commands for the current cycle."""
         n0 = len(self.pending_events)
         self.radar_power = bool(cmd.radar_power)
-        if not cmd.pyro and not len(cmd.rcs_on_time) and not len(cmd.engine_duty):
+        if not cmd.pyro and self._all_off(cmd.rcs_on_time, cmd.engine_duty):
             self.rcs_frac[:] = 0.0  # the common case
             self.engine_duty[:] = 0.0
             self._set_wrenches()

@@ -26,7 +26,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from edl_core.frames import rot_z
-from edl_core.rotation import dcm_from_quat
+from edl_core.rotation import dcm_from_quat, norm
 
 from .model import Model
 from .train import Environment, Train
@@ -68,17 +68,17 @@ def settle(
     for i in candidates(train):
         o = int(model.b_off[i])
         r1 = y[o : o + 3].copy()
-        a1 = float(np.linalg.norm(r1)) - ground
+        a1 = float(norm(r1)) - ground
         if a1 > 0.0:
             continue
         r0, v0, v1 = y0[o : o + 3], y0[o + 3 : o + 6], y[o + 3 : o + 6].copy()
-        a0 = float(np.linalg.norm(r0)) - ground
+        a0 = float(norm(r0)) - ground
         f = min(1.0, max(0.0, a0 / (a0 - a1))) if a0 > a1 else 1.0
         tc = t0 + f * (t1 - t0)
         rc = r0 + f * (r1 - r0)
         vc = v0 + f * (v1 - v0)
-        speed = float(np.linalg.norm(vc - np.cross(w_axis, rc)))
-        rc = rc * (ground / np.linalg.norm(rc))
+        speed = float(norm(vc - np.cross(w_axis, rc)))
+        rc = rc * (ground / norm(rc))
         r_end = rot_z(omega * (t1 - tc)) @ rc
         y[o : o + 3] = r_end
         y[o + 3 : o + 6] = np.cross(w_axis, r_end)

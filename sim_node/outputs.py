@@ -19,14 +19,12 @@ def _quat_mul_rows(a: np.ndarray, B: np.ndarray) -> np.ndarray:
     """a (x) B[i] for every row of B (scalar-last Hamilton products, as quat_mul)."""
     ax, ay, az, aw = a
     bx, by, bz, bw = B[:, 0], B[:, 1], B[:, 2], B[:, 3]
-    return np.column_stack(
-        [
-            aw * bx + bw * ax + ay * bz - az * by,
-            aw * by + bw * ay + az * bx - ax * bz,
-            aw * bz + bw * az + ax * by - ay * bx,
-            aw * bw - ax * bx - ay * by - az * bz,
-        ]
-    )
+    out = np.empty((len(B), 4))
+    out[:, 0] = aw * bx + bw * ax + ay * bz - az * by
+    out[:, 1] = aw * by + bw * ay + az * bx - ax * bz
+    out[:, 2] = aw * bz + bw * az + ax * by - ay * bx
+    out[:, 3] = aw * bw - ax * bx - ay * by - az * bz
+    return out
 
 
 def truth_snapshot(

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from edl_core.contract import DiscreteSample, Event, ImuSample, Touchdown, Truth
-from edl_core.rotation import dcm_from_quat
+from edl_core.rotation import dcm_from_quat, norm
 
 from . import dynamics as dyn
 from .integrator import point_position
@@ -31,10 +31,10 @@ class Sensing:
         o = int(self.model.b_off[i])
         y = self.y
         r, v = y[o : o + 3], y[o + 3 : o + 6]
-        up = r / np.linalg.norm(r)
+        up = r / norm(r)
         vrel = v - np.cross([0.0, 0.0, self.env.planet.rotation_rate], r)
         vv = -float(np.dot(vrel, up))
-        vh = float(np.linalg.norm(vrel + vv * up))
+        vh = float(norm(vrel + vv * up))
         R = dcm_from_quat(y[o + 6 : o + 10])
         att = float(np.arccos(np.clip(np.dot(R[:, 0], -up), -1.0, 1.0)))
         p_enu = self.env.site.enu_from_mci(self.env.planet, t, r.copy())
@@ -44,7 +44,7 @@ class Sensing:
             vertical_speed=vv,
             horizontal_speed=vh,
             attitude=att,
-            rate=float(np.linalg.norm(y[o + 10 : o + 13])),
+            rate=float(norm(y[o + 10 : o + 13])),
             position_enu=np.asarray(p_enu, float),
         )
 
@@ -69,7 +69,7 @@ class Sensing:
         if i < 0:
             return 0.0, float("nan")
         o = int(self.model.b_off[i])
-        r = float(np.linalg.norm(self.y[o : o + 3]))
+        r = float(norm(self.y[o : o + 3]))
         return float(self.diag_b[i, dyn.DB_MACH]), r - self.env.ground_radius
 
     def discrete(self) -> DiscreteSample:
@@ -85,7 +85,7 @@ class Sensing:
             ground = self.env.ground_radius
             for j in range(3):
                 point_position(self.model, self.y, i, pts[j], p)
-                contact[j] = bool(np.linalg.norm(p) - ground <= 0.0)
+                contact[j] = bool(norm(p) - ground <= 0.0)
             if 0.0 <= self.t - self.t_leg_deploy <= self.vehicle.leg_deploy_transient:
                 contact = [True, True, True]
         alone = i >= 0 and train.bodies[i].parts == ("lander",)

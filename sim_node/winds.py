@@ -83,7 +83,7 @@ class Winds:
 
     def at(self, agl: float) -> np.ndarray:
         """Wind (east, north, up = 0) [m/s] at agl [m above ground]; ends held outside."""
-        x = np.clip((agl - self.h0) / self.dh, 0, len(self.table) - 1)
+        x = min(max((agl - self.h0) / self.dh, 0.0), float(len(self.table) - 1))  # as np.clip
         i = np.arange(len(self.table))
         return np.array([np.interp(x, i, self.table[:, 0]), np.interp(x, i, self.table[:, 1]), 0.0])
 

@@ -75,3 +75,20 @@ def test_powered_cycles_match_a_repacked_twin():
     assert a.propellant < a.vehicle.propellant
     assert a.y.tobytes() == b.y.tobytes()
     assert a.model.fb.tobytes() == b.model.fb.tobytes()
+
+
+def test_an_all_zero_command_is_the_common_case_and_a_bad_one_still_a_fault():
+    """TruthSim.apply takes all-zero on-times and duties of the right length as no
+    command (the entry control sends eight zeros most cycles); the same zeros in a list
+    of the wrong length, or a NaN, still go through the checks and raise fault_command."""
+    from edl_core.contract import Command
+
+    sim = make_sim(load_scenario("drop"), 0)
+    n_rcs, n_eng = sim.vehicle.rcs.n, sim.vehicle.engines.n
+    assert sim.apply(Command(0, 0.0, rcs_on_time=[0.0] * n_rcs, engine_duty=[0.0] * n_eng)) == []
+    assert not sim.rcs_frac.any() and not sim.engine_duty.any()
+    for bad in ([0.0] * (n_rcs - 1), [0.0] * (n_rcs - 1) + [float("nan")]):
+        evs = sim.apply(Command(0, 0.0, rcs_on_time=bad))
+        assert [e.name for e in evs] == ["fault_command"], bad
+    sim.apply(Command(0, 0.0, engine_duty=[0.5] * n_eng))
+    assert sim.engine_duty.tolist() == [0.5] * n_eng  # a non-zero command acts
