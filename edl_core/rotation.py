@@ -24,8 +24,10 @@ _SMALL_SINE = 1e-12
 
 
 def norm(a: np.ndarray) -> float:
-    """Euclidean norm of a short vector (np.linalg.norm is slow on single vectors)."""
-    a = np.asarray(a, float)
+    """Euclidean norm of a short vector (np.linalg.norm is slow on single vectors); the
+    same value as np.linalg.norm, whose 1-D form is the same dot product."""
+    if type(a) is not np.ndarray or a.dtype != np.float64:
+        a = np.asarray(a, float)
     return math.sqrt(float(a @ a))
 
 

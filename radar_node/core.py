@@ -65,6 +65,9 @@ from .scene import Hit, Scene, bad_body
 from .solution import solve
 from .tracker import TIME_TOL, BeamTracker
 
+# the fields of a beam with nothing measured (RadarBeamOut's defaults), for _blank
+_BLANK_BEAM = dict(RadarBeamOut(0, np.zeros(3)).__dict__)
+
 __all__ = ["Radar", "RadarParams"]
 
 
@@ -146,7 +149,13 @@ class Radar:
 
     # ------------------------------------------------------------------ outputs
     def _blank(self, value: float, target: str = "none") -> list[RadarBeamOut]:
-        return [RadarBeamOut(i, d.copy(), value, target=target) for i, d in enumerate(self.p.beams)]
+        """Beams with no measurement (range `value`), fresh objects each call."""
+        out = []
+        for i, d in enumerate(self.p.beams):
+            b = object.__new__(RadarBeamOut)  # RadarBeamOut(i, d.copy(), value, target=..)
+            b.__dict__.update(_BLANK_BEAM, id=i, direction=d.copy(), range=value, target=target)
+            out.append(b)
+        return out
 
     def _invalid(self, truth: Truth, reason: str) -> RadarOut:
         had = any(tr.had_lock for tr in self.trackers)
