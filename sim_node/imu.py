@@ -122,6 +122,7 @@ class ImuModel:
         self._q = np.where(self._quantised, q, 1.0)
         self._all_quantised = bool(self._quantised.all())
         self.residual = np.zeros(6)
+        self._dt = math.nan  # the interval of the terms measure() caches
 
     @classmethod
     def from_file(cls, path: str | Path, seed: int = 0) -> ImuModel:
@@ -133,12 +134,18 @@ class ImuModel:
         if not ideal.valid or ideal.dt <= 0.0:
             return ideal
         dt = ideal.dt
+        if dt != self._dt:  # the interval's terms, the same each cycle
+            self._dt = dt
+            self._bias_dt = self._bias * dt
+            self._walk_dt = self._walk * math.sqrt(dt)
+            self._lim = self._range * dt
+            self._nlim = -self._lim
         z = self.rng.standard_normal(6)
         x = np.concatenate([np.asarray(ideal.delta_v, float), np.asarray(ideal.delta_angle, float)])
-        y = self._gain * x + self._bias * dt  # scale factor, bias
-        y = y + self._walk * math.sqrt(dt) * z  # random walk
-        lim = self._range * dt
-        y = np.clip(y, -lim, lim)  # saturation
+        y = self._gain * x + self._bias_dt  # scale factor, bias
+        y = y + self._walk_dt * z  # random walk
+        # saturation: np.clip(y, -lim, lim) as its two halves (lim > 0: equal values)
+        y = np.minimum(np.maximum(y, self._nlim), self._lim)
         total = self.residual + y  # quantisation with the carried remainder
         out = np.round(total / self._q) * self._q
         if self._all_quantised:
