@@ -385,7 +385,8 @@ class TruthSim(Sensing):
                 break
             n = max(1, math.ceil(rem / (self.dt / self._substeps(t)) - 1e-9))
             h = rem / n
-        self._q_end = float(self.diag_b[:, dyn.DB_QBAR].max()) if len(self.diag_b) else 0.0
+        q = self.diag_b[:, dyn.DB_QBAR]
+        self._q_end = float(np.maximum.reduce(q)) if len(q) else 0.0  # as q.max()
         if y_start is not None and self.model is model_start:
             self._settle(y_start, t_start, t_end)
         slack = int(self.model.jn_stat[dyn.JS_SLACK])

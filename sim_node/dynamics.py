@@ -189,6 +189,28 @@ def rhs(
 
 
 @njit
+def _diagnose_flat(t, y, fb, ib, lay, dy, diag_b, diag_l) -> None:
+    M = from_flat(fb, ib, lay)
+    peak = diag_l[:, 2].copy()
+    warm = M.jn_p.copy()
+    stat = M.jn_stat.copy()
+    dy[:] = 0.0
+    rhs_m(t, y, M, dy, diag_b, diag_l)
+    diag_l[:, 2] = peak
+    M.jn_p[:] = warm
+    M.jn_stat[:] = stat
+
+
+def diagnose(
+    t: float, y: np.ndarray, M: Model, dy: np.ndarray, diag_b: np.ndarray, diag_l: np.ndarray
+) -> None:
+    """The right-hand side at (t, y) for its diagnostics only (diag_b, diag_l[:, :2]):
+    what the integration carries (the lines' peak tensions diag_l[:, 2], the junction's
+    warm start and counters) is left as it was; dy is scratch. One compiled call."""
+    _diagnose_flat(t, y, M.fb, M.ib, M.lay, dy, diag_b, diag_l)
+
+
+@njit
 def rhs_ws(
     t: float,
     y: np.ndarray,

@@ -56,10 +56,10 @@ class Sensing:
         """The right-hand side at the current state, for its diagnostics only: nothing the
         integration carries (peak tensions, the junction's warm start and counters) moves,
         so reading the truth never changes the run."""
-        M = self.model
-        peak, warm, stat = self.diag_l[:, 2].copy(), M.jn_p.copy(), M.jn_stat.copy()
-        dyn.rhs(self.t, self.y, M, np.zeros_like(self.y), self.diag_b, self.diag_l)
-        self.diag_l[:, 2], M.jn_p[:], M.jn_stat[:] = peak, warm, stat
+        dy = getattr(self, "_dy_scratch", None)
+        if dy is None or dy.shape != self.y.shape:
+            dy = self._dy_scratch = np.zeros_like(self.y)
+        dyn.diagnose(self.t, self.y, self.model, dy, self.diag_b, self.diag_l)
 
     def probe(self) -> tuple[float, float]:
         """(Mach, CG height above ground) of the body carrying the lander at the current

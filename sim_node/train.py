@@ -35,7 +35,7 @@ class Environment:  # cached_property needs a __dict__: frozen, not slotted
     atmosphere: Atmosphere
     winds: Winds
 
-    @property
+    @cached_property
     def ground_radius(self) -> float:
         """[m] radius of the ground sphere through the site (MCI origin at Mars' centre)."""
         return self.site.ground_radius(self.planet)
