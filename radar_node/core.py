@@ -49,7 +49,6 @@ exception, and counts as a bad return for the trackers.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -69,6 +68,15 @@ from .tracker import TIME_TOL, BeamTracker
 _BLANK_BEAM = dict(RadarBeamOut(0, np.zeros(3)).__dict__)
 
 __all__ = ["Radar", "RadarParams"]
+
+
+def _copy_beam(b: RadarBeamOut) -> RadarBeamOut:
+    """A copy of a beam with its own direction array (as dataclasses.replace(b,
+    direction=b.direction.copy()), without running the constructor again)."""
+    c = object.__new__(RadarBeamOut)
+    c.__dict__.update(b.__dict__)
+    c.direction = b.direction.copy()
+    return c
 
 
 class Radar:
@@ -250,13 +258,13 @@ class Radar:
                 else:
                     tr.good_return(truth.t)
             beams = [self._fresh_beam(i, h, pose.rate, over, z[i]) for i, h in enumerate(hits)]
-            self.held = [replace(b, direction=b.direction.copy()) for b in beams]
+            self.held = [_copy_beam(b) for b in beams]
             self.held_cos = np.array([h.cos_nadir for h in hits])
         else:
             if over:
                 for tr in self.trackers:
                     tr.bad_return()
-            beams = [replace(b, direction=b.direction.copy()) for b in self.held]
+            beams = [_copy_beam(b) for b in self.held]
             for i, b in enumerate(beams):
                 if b.valid and not self.trackers[i].locked:
                     b.range = b.doppler_velocity = math.nan
@@ -282,11 +290,11 @@ class Radar:
                 b = int(f["beam"])
                 if b not in self._stuck:
                     self._stuck[b] = (
-                        replace(beams[b], direction=beams[b].direction.copy()),
+                        _copy_beam(beams[b]),
                         cos[b],
                     )
                 frozen, c = self._stuck[b]
-                beams[b] = replace(frozen, direction=frozen.direction.copy())
+                beams[b] = _copy_beam(frozen)
                 cos[b] = c
         sol = solve(beams, cos, self.ground_radius)
         out = RadarOut(

@@ -91,6 +91,11 @@ class Scene:
         radii = self.p.targets if radii is None else radii
         out = []
         cos_max_inc = math.cos(self.p.max_incidence)
+        # each target disk's centre and normal (its body +x), the same for every beam
+        disks = [
+            (b, np.asarray(b.position_enu, float), dcm_from_quat(b.orientation_enu)[:, 0])
+            for b in others
+        ]
         for d_ant, half in zip(self.p.beams, self.p.beam_half_width, strict=True):
             d = pose.A @ d_ant
             cos_nadir = -float(np.dot(d, pose.up))
@@ -100,9 +105,7 @@ class Scene:
                 n = pose.p + rng * d - self.centre_enu
                 if -float(np.dot(d, n)) / float(norm(n)) < cos_max_inc:
                     rng = math.inf  # grazing: no usable echo from the ground
-            for b in others:
-                normal = dcm_from_quat(b.orientation_enu)[:, 0]
-                centre = np.asarray(b.position_enu, float)
+            for b, centre, normal in disks:
                 s = disk_range_in_beam(pose.p, d, half, centre, normal, radii[b.name])
                 if s < rng:
                     rng, target = s, b.name
