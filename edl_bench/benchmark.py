@@ -7,7 +7,9 @@
   (EDL_NO_JIT=1, in a child process: numba's switch is read at import).
 - inprocess: the closed-loop `nominal`, sim + radar + flight software in one process,
   first without recording (a per-cycle breakdown: truth integration, truth snapshot,
-  radar, flight software, glue), then with the full bag (recording cost per cycle).
+  radar, flight software, glue, from a timed copy of the loop; then the plain runner
+  twice, the quicker run quoted, both printed: this machine's speed drifts by ~20 %),
+  then with the full bag (recording cost per cycle).
 - bench: the closed-loop `nominal` on the ROS 2 bench (separate processes over DDS,
   lock-step, recorded) and in process (recorded), in the same run.
 - mc: Monte Carlo throughput, cases per hour of dispersed `nominal` cases with 1 and 2
@@ -191,7 +193,10 @@ def run_inprocess_bench(scenario: str = "nominal") -> dict:
     _warm()
     spec = load_scenario(scenario)
     loop = _timed_closed_loop(spec)
-    plain = run_inprocess(spec, 0, None)
+    # the quicker of two plain runs (this machine's speed drifts by ~20 % between runs;
+    # both are printed)
+    plains = [run_inprocess(spec, 0, None) for _ in range(2)]
+    plain = min(plains, key=lambda r: r["wall_time_s"])
     with tempfile.TemporaryDirectory(prefix="edl-bench-") as tmp:
         rec = run_inprocess(spec, 0, Path(tmp) / "bag")
     n = loop["cycles"]
@@ -202,6 +207,7 @@ def run_inprocess_bench(scenario: str = "nominal") -> dict:
         "per_cycle_us": {k: v / n * 1e6 for k, v in loop["parts_s"].items()},
         "timed_wall_s": loop["wall_s"],
         "no_recording_wall_s": plain["wall_time_s"],
+        "no_recording_runs_s": [r["wall_time_s"] for r in plains],
         "recorded_wall_s": rec["wall_time_s"],
         "recording_us_per_cycle": (rec["wall_time_s"] - plain["wall_time_s"]) / n * 1e6,
         "no_recording_ratio": plain["sim_time_s"] / plain["wall_time_s"],
@@ -219,7 +225,9 @@ def main_inprocess() -> int:
     print(f"  per cycle [us], no recording: {parts}")
     print(
         f"  no recording: {r['no_recording_wall_s']:.2f} s wall -> "
-        f"x{r['no_recording_ratio']:.0f} real time"
+        f"x{r['no_recording_ratio']:.0f} real time (the quicker of "
+        + " and ".join(f"{w:.2f}" for w in r["no_recording_runs_s"])
+        + " s)"
     )
     print(
         f"  full bag: {r['recorded_wall_s']:.2f} s wall -> x{r['recorded_ratio']:.0f} real "
