@@ -68,16 +68,16 @@ def settle(
     for i in candidates(train):
         o = int(model.b_off[i])
         r1 = y[o : o + 3].copy()
-        a1 = float(norm(r1)) - ground
+        a1 = norm(r1) - ground
         if a1 > 0.0:
             continue
         r0, v0, v1 = y0[o : o + 3], y0[o + 3 : o + 6], y[o + 3 : o + 6].copy()
-        a0 = float(norm(r0)) - ground
+        a0 = norm(r0) - ground
         f = min(1.0, max(0.0, a0 / (a0 - a1))) if a0 > a1 else 1.0
         tc = t0 + f * (t1 - t0)
         rc = r0 + f * (r1 - r0)
         vc = v0 + f * (v1 - v0)
-        speed = float(norm(vc - np.cross(w_axis, rc)))
+        speed = norm(vc - np.cross(w_axis, rc))
         rc = rc * (ground / norm(rc))
         r_end = rot_z(omega * (t1 - tc)) @ rc
         y[o : o + 3] = r_end

@@ -173,3 +173,16 @@ def test_the_nominal_scenario_measures_through_the_model():
         p.accel.quantum + 5 * (p.accel.bias_sigma * DT + p.accel.random_walk * math.sqrt(DT)) * 3
     )
     assert np.all(np.abs(out.delta_v - ideal.delta_v) <= budget)
+
+
+def test_a_triad_without_quantum_passes_its_increments_unrounded(tmp_path):
+    """With the accelerometer quantised and the gyro not (quantum 0), the gyro's output
+    is its input exactly, cycle after cycle (no remainder carried), while the
+    accelerometer's is whole pulses."""
+    q = 0.0005  # [m/s]
+    m = ImuModel.from_file(_file(tmp_path, accelerometer__quantum=q), seed=0)
+    dv, da = np.array([0.00013, -0.00071, 0.0]), np.array([1.234567e-4, -7.5e-7, 3.3e-5])
+    for k in range(1, 21):
+        out = m.measure(_sample(k, dv, da))
+        assert np.array_equal(out.delta_angle, da)
+        assert np.allclose(out.delta_v / q, np.round(out.delta_v / q), atol=1e-9)
