@@ -5,6 +5,13 @@ Set EDL_NO_JIT=1 (or NUMBA_DISABLE_JIT=1) to run the same functions as plain
 Python/numpy (the benchmark's baseline). numba is imported only here, and only when
 compiling is on: it is the compiler, not a model dependency.
 
+`fma(a, b, c)` is a * b + c rounded once (IEEE fused multiply-add), for kernels that must
+reproduce numpy's small matrix products bit for bit: numpy hands 3x3 products and dot
+products to OpenBLAS, whose kernels on this class of CPU accumulate with fused
+multiply-adds, left to right (tests/unit/test_entry_kernel.py holds the two equal). The
+compiled form is LLVM's llvm.fma (the hardware instruction, or an exact software
+fallback); the plain form is exact rational arithmetic.
+
 numba's on-disk cache notices edits to a function's own file, not to the compiled
 functions it calls in other modules; keying the cache folder on the content of every
 project source file that holds compiled code makes a stale kernel impossible.
@@ -13,7 +20,9 @@ project source file that holds compiled code makes a stale kernel impossible.
 from __future__ import annotations
 
 import hashlib
+import math
 import os
+from fractions import Fraction
 from pathlib import Path
 
 _ROOT = Path(__file__).resolve().parent.parent
@@ -40,6 +49,12 @@ if _DISABLED:
             return args[0]
         return lambda f: f
 
+    def fma(a: float, b: float, c: float) -> float:
+        """a * b + c with one rounding (exact rationals; NaN and infinities as a * b + c)."""
+        if not (math.isfinite(a) and math.isfinite(b) and math.isfinite(c)):
+            return a * b + c
+        return float(Fraction(a) * Fraction(b) + Fraction(c))
+
 else:
     os.environ.setdefault("NUMBA_CACHE_DIR", _cache_dir())
     from numba import njit as _nb_njit
@@ -50,3 +65,20 @@ else:
         if args and callable(args[0]):
             return _nb_njit(**kwargs)(args[0])
         return _nb_njit(*args, **kwargs)
+
+    from numba import types as _nb_types
+    from numba.extending import intrinsic as _nb_intrinsic
+
+    @_nb_intrinsic
+    def _llvm_fma(typingctx, a, b, c):
+        sig = _nb_types.float64(_nb_types.float64, _nb_types.float64, _nb_types.float64)
+
+        def codegen(context, builder, signature, args):
+            return builder.fma(*args)
+
+        return sig, codegen
+
+    @njit
+    def fma(a: float, b: float, c: float) -> float:
+        """a * b + c with one rounding (llvm.fma)."""
+        return _llvm_fma(float(a), float(b), float(c))

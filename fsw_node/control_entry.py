@@ -29,43 +29,22 @@ body axes (positive = the vehicle must turn positively about that axis).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from edl_core.params import inertia_tensor
-from edl_core.rotation import cross, norm, rotation_vector
 
-from .control_model import (
-    axis_groups,
-    body_dcm,
-    pointing_error,
-    rcs_on_times,
-    rcs_set,
-)
+from . import entry_kernel as K
+from .control_model import axis_groups, rcs_set
+from .entry_kernel import axis_rate_change
 from .nav_state import NavState
 
-
-def axis_rate_change(theta: float, w: float, att_db: float, rate_db: float, drift: float) -> float:
-    """Phase-plane switching for one axis: the rate change [rad/s] to command, 0 for none.
-
-    theta [rad] attitude error (positive: turn positively), w [rad/s] body rate about the
-    axis, att_db [rad] and rate_db [rad/s] the deadbands, drift [rad/s] the return rate.
-    """
-    for sign in (1.0, -1.0):
-        if sign * theta > att_db:
-            ws = sign * w  # rate toward the centre
-            if ws < 0.5 * drift or ws > rate_db:
-                return sign * drift - w
-            return 0.0
-    if abs(w) > rate_db:
-        return -w
-    return 0.0
+__all__ = ["EntryAttitudeControl", "axis_rate_change"]
 
 
 class EntryAttitudeControl:
     """RCS attitude control of the entry vehicle (heatshield + backshell + lander +
-    packed parachute) about its CG. ``update`` returns 8 on-times [s] per cycle."""
+    packed parachute) about its CG. ``update`` returns 8 on-times [s] per cycle; the
+    cycle runs as one compiled call (entry_kernel.py, the same arithmetic)."""
 
     def __init__(self, params: dict):
         ec, ve = params["entry_control"], params["vehicle"]["entry"]
@@ -83,68 +62,114 @@ class EntryAttitudeControl:
         self.drift = float(ec["drift_rate"])
         self.drag_threshold = float(ec["drag_threshold"])
         self.omega_mars = np.array([0.0, 0.0, params["planet"]["rotation_rate"]])
-        self.R_hold: np.ndarray | None = None
-        self.in_atmosphere = False
         self.pulses = 0  # thruster-cycles with a non-zero on-time, so far
         self.firings = 0  # firings so far: pulse trains (consecutive cycles) per thruster
         self.on_time_total = 0.0  # [s] summed over thrusters
         self._was_on = np.zeros(self.n, dtype=bool)
-        self._target = np.full(3, np.nan)  # [rad/s] rate target of a running pulse train
         # [rad/s] rate change of the shortest pulse, per axis (the weaker sign's group)
-        self._resolution = (
+        resolution = (
             np.array([min(g[0].torque, g[1].torque) for g in self.groups])
             * self.min_on
             / np.diag(self.J)
         )
-        self._J_diag = np.diag(self.J).copy()
+        par = np.zeros(K.N_PAR)
+        par[K.P_DB_VAC], par[K.P_RATE_DB_VAC] = self.db_vac, self.rate_db_vac
+        par[K.P_DB_ATM], par[K.P_RATE_DB_ATM] = self.db_atm, self.rate_db_atm
+        par[K.P_DRIFT], par[K.P_DRAG], par[K.P_MIN_ON] = (
+            self.drift,
+            self.drag_threshold,
+            self.min_on,
+        )
+        par[K.P_RES : K.P_RES + 3] = resolution
+        par[K.P_JDIAG : K.P_JDIAG + 3] = np.diag(self.J)
+        self._par = par
+        width = max(len(g.indices) for pair in self.groups for g in pair)
+        self._gidx = np.full((3, 2, width), -1, dtype=np.int64)
+        self._gtq = np.zeros((3, 2))
+        for ax, pair in enumerate(self.groups):
+            for s, g in enumerate(pair):
+                self._gidx[ax, s, : len(g.indices)] = g.indices
+                self._gtq[ax, s] = g.torque
+        # carried state: hold set, drag sensed, the running pulse trains' rate targets
+        self._st = np.zeros(K.N_ST)
+        self._st[K.ST_TARGET :] = np.nan
+        self._R_hold = np.zeros((3, 3))
+        self._R = np.zeros((3, 3))  # scratch
         self.last: dict = {}
+
+    @property
+    def R_hold(self) -> np.ndarray | None:
+        """The held inertial attitude (body -> MCI), None before the first cycle."""
+        return self._R_hold if self._st[K.ST_HOLD] else None
+
+    @R_hold.setter
+    def R_hold(self, R: np.ndarray | None) -> None:
+        if R is None:
+            self._st[K.ST_HOLD] = 0.0
+        else:
+            self._R_hold[:] = R
+            self._st[K.ST_HOLD] = 1.0
+
+    @property
+    def in_atmosphere(self) -> bool:
+        """Drag has been sensed (latched): the target follows the air-relative velocity."""
+        return bool(self._st[K.ST_ATM])
+
+    @in_atmosphere.setter
+    def in_atmosphere(self, value: bool) -> None:
+        self._st[K.ST_ATM] = 1.0 if value else 0.0
 
     def attitude_error(self, nav: NavState) -> np.ndarray:
         """Rotation vector [rad, body axes] from the current attitude to the target."""
-        R = body_dcm(nav.q_body_mci)
-        if not self.in_atmosphere:
-            return rotation_vector(R.T @ self.R_hold)
-        v_air = np.asarray(nav.v_mci) - cross(self.omega_mars, nav.r_mci)
-        return pointing_error(R.T @ v_air)
+        out = np.zeros(3)
+        K.attitude_error_into(
+            _f64(nav.q_body_mci),
+            _f64(nav.v_mci),
+            _f64(nav.r_mci),
+            self.omega_mars,
+            self.in_atmosphere,
+            self._R_hold,
+            self._R,
+            out,
+        )
+        return out
 
     def update(self, nav: NavState, dt: float) -> list[float]:
         """One cycle: 8 RCS on-times [s] in 0..dt from the navigation state."""
-        if self.R_hold is None:
-            self.R_hold = body_dcm(nav.q_body_mci)
-        if not self.in_atmosphere and norm(nav.f_body) > self.drag_threshold:
-            self.in_atmosphere = True
-        theta = self.attitude_error(nav)
-        w = np.asarray(nav.w_body, float)
-        if self.in_atmosphere:
-            db, rate_db = self.db_atm, self.rate_db_atm
-        else:
-            db, rate_db = self.db_vac, self.rate_db_vac
-        # per axis on plain floats (the same IEEE arithmetic as on array elements)
-        ths, ws, res = theta.tolist(), w.tolist(), self._resolution.tolist()
-        target = self._target.tolist()
-        dw = [0.0, 0.0, 0.0]
-        for i in range(3):
-            if not math.isnan(target[i]):  # a pulse train runs until its target rate
-                dw[i] = target[i] - ws[i]
-                if abs(dw[i]) <= res[i]:
-                    dw[i], target[i] = 0.0, math.nan
-            if math.isnan(target[i]):
-                dw[i] = axis_rate_change(ths[i], ws[i], db, rate_db, self.drift)
-                if abs(dw[i]) > res[i]:
-                    target[i] = ws[i] + dw[i]
-        self._target = np.array(target)
-        impulse = self._J_diag * np.array(dw)  # [N m s] per axis
-        on = rcs_on_times(impulse, self.groups, self.n, dt, self.min_on)
-        now_on = on > 0.0
-        n_on = int(np.count_nonzero(now_on))
+        theta, on = np.empty(3), np.empty(self.n)
+        w = _f64(nav.w_body)
+        n_on, new, total = K.entry_cycle(
+            _f64(nav.q_body_mci),
+            _f64(nav.v_mci),
+            _f64(nav.r_mci),
+            _f64(nav.f_body),
+            w,
+            self.omega_mars,
+            float(dt),
+            self._par,
+            self._st,
+            self._R_hold,
+            self._gidx,
+            self._gtq,
+            self._was_on,
+            self._R,
+            theta,
+            on,
+        )
         self.pulses += n_on
-        self.firings += int(np.count_nonzero(now_on & ~self._was_on))
-        self._was_on = now_on
-        self.on_time_total += float(on.sum())
+        self.firings += new
+        self.on_time_total += total
         self.last = {
-            "mode": "atmosphere" if self.in_atmosphere else "coast_hold",
+            "mode": "atmosphere" if self._st[K.ST_ATM] else "coast_hold",
             "attitude_error": theta,
             "rate": w,
             "pulses": n_on,
         }
-        return [float(x) for x in on]
+        return on.tolist()
+
+
+def _f64(a) -> np.ndarray:
+    """A contiguous float64 array of a vector (as given when it already is one)."""
+    if type(a) is np.ndarray and a.dtype == np.float64 and a.flags.c_contiguous:
+        return a
+    return np.ascontiguousarray(a, dtype=float)

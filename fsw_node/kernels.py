@@ -170,11 +170,15 @@ def state_outputs(
 
 
 def warm_up() -> None:
-    """Compile (or load from the cache) every kernel now, on throwaway arrays, so that a
-    node's first frame does not pay for it (a restarted fsw_node flies at once). The
-    values are dimensionless placeholders: only their types matter to the compiler."""
+    """Compile (or load from the cache) every kernel now (these and the entry control's),
+    on throwaway arrays, so that a node's first frame does not pay for it (a restarted
+    fsw_node flies at once). The values are dimensionless placeholders: only their types
+    matter to the compiler."""
     q, r, v = np.array([0.0, 0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0]), np.zeros(3)
     P, Q, w, z3 = np.eye(9), np.zeros((9, 9)), np.zeros((9, 9)), np.zeros(3)
     strapdown_step(q, r, v, z3.copy(), z3.copy(), z3.copy(), 1.0, 1.0, 1.0, 0.0, P, Q, w)
     state_outputs(q, r, v, P, 0.0, np.zeros(9))
     gravity_into(1.0, 0.0, 0.0, 1.0, 1.0, 0.0, np.zeros(3))
+    from fsw_node import entry_kernel
+
+    entry_kernel.warm_up()
