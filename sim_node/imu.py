@@ -31,6 +31,7 @@ import numpy as np
 
 from edl_core import seeds
 from edl_core.contract import ImuSample
+from edl_core.jit import njit
 from edl_core.params import Qty, load
 
 _NONNEG = {"min": 0.0}
@@ -99,6 +100,41 @@ class _Triad:
         self.bias = e.bias_sigma * rng.standard_normal(3)
 
 
+@njit
+def _apply_errors(
+    dv: np.ndarray,
+    dth: np.ndarray,
+    z: np.ndarray,
+    gain: np.ndarray,
+    bias_dt: np.ndarray,
+    walk_dt: np.ndarray,
+    lim: np.ndarray,
+    q: np.ndarray,
+    quantised: np.ndarray,
+    residual: np.ndarray,
+    out: np.ndarray,
+) -> None:
+    """One cycle of the error model on the 6-vector (dv, dth) into out; residual carried.
+    Element by element the arithmetic of numpy's form (ImuModel.measure's doc): scale
+    factor, bias, random walk, the clip as np.maximum then np.minimum (a NaN passes
+    through), quantisation rounding half to even (np.round)."""
+    for i in range(6):
+        x = dv[i] if i < 3 else dth[i - 3]
+        y = gain[i] * x + bias_dt[i]
+        y = y + walk_dt[i] * z[i]
+        if y < -lim[i]:
+            y = -lim[i]
+        if y > lim[i]:
+            y = lim[i]
+        if quantised[i]:
+            total = residual[i] + y
+            o = np.rint(total / q[i]) * q[i]
+            residual[i] = total - o
+            out[i] = o
+        else:
+            out[i] = y
+
+
 class ImuModel:
     """Errors of a strapdown IMU applied to the ideal per-cycle increments.
 
@@ -120,7 +156,6 @@ class ImuModel:
         q = np.repeat([a.quantum, g.quantum], 3)
         self._quantised = q > 0.0
         self._q = np.where(self._quantised, q, 1.0)
-        self._all_quantised = bool(self._quantised.all())
         self.residual = np.zeros(6)
         self._dt = math.nan  # the interval of the terms measure() caches
 
@@ -139,18 +174,26 @@ class ImuModel:
             self._bias_dt = self._bias * dt
             self._walk_dt = self._walk * math.sqrt(dt)
             self._lim = self._range * dt
-            self._nlim = -self._lim
         z = self.rng.standard_normal(6)
-        x = np.concatenate([np.asarray(ideal.delta_v, float), np.asarray(ideal.delta_angle, float)])
-        y = self._gain * x + self._bias_dt  # scale factor, bias
-        y = y + self._walk_dt * z  # random walk
-        # saturation: np.clip(y, -lim, lim) as its two halves (lim > 0: equal values)
-        y = np.minimum(np.maximum(y, self._nlim), self._lim)
-        total = self.residual + y  # quantisation with the carried remainder
-        out = np.round(total / self._q) * self._q
-        if self._all_quantised:
-            self.residual = total - out
-        else:
-            out = np.where(self._quantised, out, y)
-            self.residual = np.where(self._quantised, total - out, self.residual)
+        out = np.empty(6)
+        _apply_errors(
+            _f64(ideal.delta_v),
+            _f64(ideal.delta_angle),
+            z,
+            self._gain,
+            self._bias_dt,
+            self._walk_dt,
+            self._lim,
+            self._q,
+            self._quantised,
+            self.residual,
+            out,
+        )
         return ImuSample(ideal.cycle, ideal.t, dt, out[:3], out[3:], ideal.valid)
+
+
+def _f64(a) -> np.ndarray:
+    """A contiguous float64 3-vector (as given when it already is one)."""
+    if type(a) is np.ndarray and a.dtype == np.float64 and a.flags.c_contiguous:
+        return a
+    return np.ascontiguousarray(a, dtype=float)
