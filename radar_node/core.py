@@ -66,16 +66,18 @@ from .tracker import TIME_TOL, BeamTracker
 
 # the fields of a beam with nothing measured (RadarBeamOut's defaults), for _blank
 _BLANK_BEAM = dict(RadarBeamOut(0, np.zeros(3)).__dict__)
+# an unpowered cycle's output, field by field in the dataclass's order (radar_off)
+_OFF = dict(RadarOut(0, 0.0, False, RadarMode.OFF, [], detail="radar not powered").__dict__)
+_NAN3 = np.full(3, math.nan)
 
 __all__ = ["Radar", "RadarParams"]
 
 
 def _copy_beam(b: RadarBeamOut) -> RadarBeamOut:
-    """A copy of a beam with its own direction array (as dataclasses.replace(b,
-    direction=b.direction.copy()), without running the constructor again)."""
+    """A copy of a beam (as dataclasses.replace(b), without running the constructor
+    again). Its direction is the radar's read-only boresight array, shared."""
     c = object.__new__(RadarBeamOut)
     c.__dict__.update(b.__dict__)
-    c.direction = b.direction.copy()
     return c
 
 
@@ -91,6 +93,13 @@ class Radar:
         self.scene = Scene(params, self.ground_radius, spin_enu)
         self.rng = seeds.rng(seed, "radar")  # `seed` is the run seed
         p = params
+        # the beams' boresights as every output carries them: read-only, so outputs can
+        # share them (a consumer that wrote into one would raise, not corrupt the next)
+        self._dirs = []
+        for d in p.beams:
+            d = np.array(d, float)
+            d.setflags(write=False)
+            self._dirs.append(d)
         self.trackers = [
             BeamTracker(p.acquisition_time, p.reacquisition_time, p.acquisition_returns)
             for _ in p.beams
@@ -159,9 +168,9 @@ class Radar:
     def _blank(self, value: float, target: str = "none") -> list[RadarBeamOut]:
         """Beams with no measurement (range `value`), fresh objects each call."""
         out = []
-        for i, d in enumerate(self.p.beams):
-            b = object.__new__(RadarBeamOut)  # RadarBeamOut(i, d.copy(), value, target=..)
-            b.__dict__.update(_BLANK_BEAM, id=i, direction=d.copy(), range=value, target=target)
+        for i, d in enumerate(self._dirs):
+            b = object.__new__(RadarBeamOut)  # RadarBeamOut(i, d, value, target=..)
+            b.__dict__.update(_BLANK_BEAM, id=i, direction=d, range=value, target=target)
             out.append(b)
         return out
 
@@ -177,7 +186,7 @@ class Radar:
         )
 
     def _fresh_beam(self, i: int, hit: Hit, rate: float, over: bool, z: np.ndarray) -> RadarBeamOut:
-        b = RadarBeamOut(i, self.p.beams[i].copy(), target=hit.target)
+        b = RadarBeamOut(i, self._dirs[i], target=hit.target)
         if not math.isfinite(hit.range):
             b.range = math.inf
         elif hit.range < self.p.min_range:
@@ -206,9 +215,13 @@ class Radar:
             self.powered, self.last_update_t = False, None
             self.held = self._blank(math.nan)
             self._reset = True
-        return RadarOut(
-            cycle, t, False, RadarMode.OFF, self._blank(math.inf), detail="radar not powered"
+        # RadarOut(cycle, t, False, RadarMode.OFF, blank beams, detail="radar not powered"),
+        # without running the constructor's per-field __setattr__
+        out = object.__new__(RadarOut)
+        out.__dict__.update(
+            _OFF, cycle=cycle, t=t, beams=self._blank(math.inf), velocity=_NAN3.copy()
         )
+        return out
 
     def measure(self, truth: Truth) -> RadarOut:
         p = self.p

@@ -392,6 +392,45 @@ def test_power_off_reads_no_return_and_mode_off():
 
 
 # ---------------------------------------------------------------- injected faults
+def test_an_unpowered_output_is_the_constructors_and_shares_no_writable_array():
+    """off() builds its output without the dataclass constructor: the same fields, in the
+    same order, of the same types; fresh objects each call; boresights read-only (a
+    consumer writing into one raises instead of changing the next cycle's)."""
+    from edl_core.contract import RadarBeamOut, RadarOut
+    from edl_core.names import RadarMode
+
+    r = radar()
+    a, b = r.off(7, 0.35), r.off(8, 0.40)
+    want = RadarOut(
+        7,
+        0.35,
+        False,
+        RadarMode.OFF,
+        [RadarBeamOut(i, d.copy()) for i, d in enumerate(r.p.beams)],
+        detail="radar not powered",
+    )
+    assert list(vars(a)) == list(vars(want))
+    for k, v in vars(want).items():
+        got = vars(a)[k]
+        if k == "beams":
+            for gb, wb in zip(got, v, strict=True):
+                assert list(vars(gb)) == list(vars(wb))
+                assert {x: y for x, y in vars(gb).items() if x != "direction"} == {
+                    x: y for x, y in vars(wb).items() if x != "direction"
+                }
+                assert gb.direction.tolist() == wb.direction.tolist()
+        elif isinstance(v, np.ndarray):
+            assert np.array_equal(got, v, equal_nan=True)
+        else:
+            assert type(got) is type(v), k
+            assert got == v or (math.isnan(got) and math.isnan(v)), k
+    assert a.beams[0] is not b.beams[0] and a.velocity is not b.velocity
+    with pytest.raises(ValueError, match="read-only"):
+        a.beams[0].direction[0] = 1.0
+    a.velocity[0] = 1.0  # its own array
+    assert math.isnan(b.velocity[0])
+
+
 def test_injected_beam_lost_gives_no_return_on_that_beam_only():
     r = radar()
     tr = truth([body(pos=(0.0, 0.0, 1000.0))])
