@@ -127,7 +127,7 @@ def rotation_vector(R: np.ndarray) -> np.ndarray:
     (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = np.asarray(R, float).tolist()
     # the trace summed in np.trace's order; the clip as np.clip's (a NaN passes through)
     c = min(max(0.5 * ((r00 + r11) + r22 - 1.0), -1.0), 1.0)
-    ang = math.acos(c)
+    ang = math.acos(c)  # libm's, as the compiled entry control (fsw_node/entry_kernel.py)
     v = np.array([r21 - r12, r02 - r20, r10 - r01])
     s = norm(v)
     if s < _SMALL_SINE:

@@ -15,7 +15,6 @@ Units SI throughout (m, s, kg, N, rad).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from itertools import combinations
 
@@ -136,7 +135,7 @@ def pointing_error(x_des_body: np.ndarray) -> np.ndarray:
     d = x / norm(x)
     axis = np.array([0.0, -d[2], d[1]])  # e_x cross d
     s = norm(axis)
-    ang = math.atan2(s, float(d[0]))
+    ang = float(np.arctan2(s, d[0]))
     if s < 1e-12:
         return np.zeros(3) if d[0] > 0 else np.array([0.0, np.pi, 0.0])
     return axis / s * ang

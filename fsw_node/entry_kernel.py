@@ -7,7 +7,13 @@ on-times are the same to the last bit (tests/unit/test_entry_kernel.py):
 - 3x3 products and dot products as numpy's (OpenBLAS: fused multiply-adds, left to
   right; edl_core.jit.fma);
 - norms as edl_core.rotation.norm (the square root of that dot product);
-- the rotation angle and the pointing angle through libm's acos and atan2.
+- the rotation angle and the pointing angle through libm's acos and atan2. numpy's own
+  np.arccos and np.arctan2 are not libm's on every CPU: on one with AVX-512 they run
+  vectorised code that differs from libm in the last bit in about 1 case in 10 (elsewhere
+  they are libm's). So before this kernel the entry control's last bits already depended
+  on the CPU; the kernel gives libm's on all. The nominal and drop runs' bags are the
+  same bytes as with numpy's (on such a CPU); a dispersed case may differ where an error
+  one bit away sits exactly on a deadband edge.
 
 Arrays (all float64 unless said):
 - `par`: the control parameters, indices P_* below;
