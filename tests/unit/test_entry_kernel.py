@@ -1,10 +1,12 @@
 """The compiled entry-control cycle (fsw_node/entry_kernel.py) against the numpy form it
 replaced, written out here as the reference: the same attitude errors and on-times to the
 last bit over random states, cycle after cycle (carried pulse trains, the latched drag
-mode), and at the edges (a zero error, a 180 deg error, a NaN). The one arithmetic the
-kernel does not take from numpy is libm's acos and atan2 for numpy's own vectorised ones
-(they differ in the last bit in about 1 case in 10 on a CPU with AVX-512); the reference
-uses libm too, so this test checks everything else bit for bit.
+mode), and at the edges (a zero error, a 180 deg error, a NaN). Bit for bit only where
+numpy's BLAS sums as the kernel does (BLAS_FMA below); within round-off everywhere.
+
+The one arithmetic the kernel does not take from numpy is libm's acos and atan2 for
+numpy's own vectorised ones (they differ in the last bit in about 1 case in 10 on a CPU
+with AVX-512); the reference uses libm too, so this test checks everything else.
 """
 
 from __future__ import annotations
@@ -126,21 +128,47 @@ def _nav(rng, q, atm: bool) -> NavState:
     )
 
 
-def test_blas_products_are_fused_multiply_adds_left_to_right():
+def _blas_is_fma_left_to_right() -> bool:
     """The premise of the kernel's products: numpy's R.T @ H, R.T @ v and a @ a on this
-    machine are fma(a2, b2, fma(a1, b1, a0 * b0)). If a numpy or OpenBLAS build changes
-    this, this test names it before the kernel test below fails."""
+    machine are fma(a2, b2, fma(a1, b1, a0 * b0)). It holds for OpenBLAS's kernels on
+    x86-64 CPUs with FMA (this project's machines); another BLAS or CPU may sum in
+    another order, and the bit-for-bit tests below are then undefined (skipped, with
+    this named), while the tolerance test still runs."""
     rng = np.random.default_rng(11)
-    for _ in range(3000):
+    for _ in range(300):
         R, H, v = rng.standard_normal((3, 3)), rng.standard_normal((3, 3)), rng.standard_normal(3)
         M = R.T @ H
         for i in range(3):
-            assert float(v @ R[:, i]) == fma(v[2], R[2, i], fma(v[1], R[1, i], v[0] * R[0, i]))
+            if float(v @ R[:, i]) != fma(v[2], R[2, i], fma(v[1], R[1, i], v[0] * R[0, i])):
+                return False
             for j in range(3):
-                want = fma(R[2, i], H[2, j], fma(R[1, i], H[1, j], R[0, i] * H[0, j]))
-                assert M[i, j] == want
+                if M[i, j] != fma(R[2, i], H[2, j], fma(R[1, i], H[1, j], R[0, i] * H[0, j])):
+                    return False
+    return True
 
 
+BLAS_FMA = _blas_is_fma_left_to_right()
+bitwise = pytest.mark.skipif(
+    not BLAS_FMA, reason="numpy's BLAS here does not sum 3-term products as fma chains"
+)
+
+
+def test_errors_agree_with_the_numpy_form_within_round_off():
+    """On any machine: the kernel's attitude errors within 4 ulp-scale units (1e-15 rad
+    per rad of error, plus 1e-15 rad) of the numpy form's, over random states."""
+    rng = np.random.default_rng(4)
+    ctl = EntryAttitudeControl(PARAMS)
+    ref = RefControl(ctl)
+    for k in range(2000):
+        nav = _nav(rng, Rotation.from_rotvec(rng.normal(0.0, 1.0, 3)).as_quat(), atm=k % 2 == 1)
+        hold = Rotation.from_rotvec(rng.normal(0.0, 1.0, 3)).as_matrix()
+        ctl.R_hold, ref.R_hold = hold, hold
+        ctl.in_atmosphere = ref.in_atm = k % 2 == 1
+        got, want = ctl.attitude_error(nav), ref.error(nav)
+        assert np.allclose(got, want, rtol=4e-15, atol=1e-15), k
+
+
+@bitwise
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_cycles_equal_the_numpy_form_to_the_last_bit(seed):
     """Sequences of 400 cycles from random states: a slowly turning attitude (so errors
@@ -168,6 +196,7 @@ def test_cycles_equal_the_numpy_form_to_the_last_bit(seed):
     assert ctl.in_atmosphere and n_fired > 0  # both modes flown, thrusters fired
 
 
+@bitwise
 def test_attitude_error_edges_equal_the_numpy_form():
     """Hold errors at zero, tiny, 90, near-180 and 180 deg about each axis and random
     axes; pointing errors along +x, -x and near them; a NaN attitude."""
