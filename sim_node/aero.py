@@ -50,6 +50,7 @@ from .model import (
     Model,
     Work,
 )
+from .rotation import dcm_at
 
 
 @njit
@@ -121,6 +122,79 @@ def _wind(agl: float, wind_sc: np.ndarray, wind_tab: np.ndarray) -> tuple[float,
 
 
 @njit
+def _air_velocity(
+    y: np.ndarray,
+    o: int,
+    rigid: int,
+    b: int,
+    b_aero_pt: np.ndarray,
+    Rs: np.ndarray,
+    pl: np.ndarray,
+    atm_sc: np.ndarray,
+    atm_tab: np.ndarray,
+    wind_sc: np.ndarray,
+    wind_tab: np.ndarray,
+    moving_air: bool,
+    E: np.ndarray,
+    vr: np.ndarray,
+) -> tuple[float, float]:
+    """Body b's air data at its air-data point: returns (density [kg/m^3], speed of sound
+    [m/s]) there; with `moving_air`, also its air-relative velocity [m/s, MCI] into vr.
+    Rs[b] is the body's rotation (body -> MCI); E is scratch (3, 3)."""
+    r0, r1, r2 = y[o], y[o + 1], y[o + 2]
+    u0, u1, u2 = y[o + 3], y[o + 4], y[o + 5]
+    px, py, pz = b_aero_pt[b, 0], b_aero_pt[b, 1], b_aero_pt[b, 2]
+    if rigid == 1 and (px != 0.0 or py != 0.0 or pz != 0.0):
+        # the body's air data (angle of attack, dynamic pressure, Mach, wind, density)
+        # at the point p (the canopy): r + R p, v + R (w x p)
+        w0, w1, w2 = y[o + 10], y[o + 11], y[o + 12]
+        c0, c1, c2 = w1 * pz - w2 * py, w2 * px - w0 * pz, w0 * py - w1 * px
+        r0 += Rs[b, 0, 0] * px + Rs[b, 0, 1] * py + Rs[b, 0, 2] * pz
+        r1 += Rs[b, 1, 0] * px + Rs[b, 1, 1] * py + Rs[b, 1, 2] * pz
+        r2 += Rs[b, 2, 0] * px + Rs[b, 2, 1] * py + Rs[b, 2, 2] * pz
+        u0 += Rs[b, 0, 0] * c0 + Rs[b, 0, 1] * c1 + Rs[b, 0, 2] * c2
+        u1 += Rs[b, 1, 0] * c0 + Rs[b, 1, 1] * c1 + Rs[b, 1, 2] * c2
+        u2 += Rs[b, 2, 0] * c0 + Rs[b, 2, 1] * c1 + Rs[b, 2, 2] * c2
+    rn = np.sqrt(r0 * r0 + r1 * r1 + r2 * r2)
+    alt = rn - ellipsoid_radius(r0, r1, r2, pl[1], pl[4])  # above the datum
+    rho, a = atmos_lookup(alt, atm_sc, atm_tab)
+    if not moving_air:
+        return rho, a
+    # air-relative velocity: inertial minus co-rotating atmosphere minus wind
+    om = pl[3]
+    vr[0] = u0 + om * r1
+    vr[1] = u1 - om * r0
+    vr[2] = u2
+    we, wn = _wind(rn - pl[7], wind_sc, wind_tab)  # against height above ground
+    if we != 0.0 or wn != 0.0:
+        local_enu_axes(y[o : o + 3], E)  # the CG's local axes (p turns them by < 1e-5 rad)
+        for k in range(3):
+            vr[k] -= we * E[0, k] + wn * E[1, k]
+    return rho, a
+
+
+@njit
+def mach_at(y: np.ndarray, M: Model, b: int, E: np.ndarray, vr: np.ndarray) -> float:
+    """Body b's Mach number as the right-hand side finds it at (t, y) (DB_MACH: 0 for a
+    body without aerodynamics or at rest in the air), without evaluating the rest."""
+    Rs = np.empty((b + 1, 3, 3))
+    o = M.b_off[b]
+    if M.b_rigid[b] == 1:
+        dcm_at(y, o + 6, Rs, b)
+    kind = M.b_aero[b]
+    _, a = _air_velocity(
+        y, o, M.b_rigid[b], b, M.b_aero_pt, Rs, M.planet, M.atm_sc, M.atm_tab, M.wind_sc,
+        M.wind_tab, kind != AERO_NONE, E, vr,
+    )  # fmt: skip
+    if kind == AERO_NONE:
+        return 0.0
+    V = np.sqrt(vr[0] ** 2 + vr[1] ** 2 + vr[2] ** 2)
+    if V < 1e-9:
+        return 0.0
+    return V / a
+
+
+@njit
 def _aero(t: float, y: np.ndarray, M: Model, ws: Work, diag: np.ndarray) -> None:
     """Add every body's aerodynamic force (MCI, into ws.F) and moment about its CG (body
     frame, into ws.Mb); the local density goes to diag[:, DB_RHO] (for added mass)."""
@@ -139,36 +213,13 @@ def _aero(t: float, y: np.ndarray, M: Model, ws: Work, diag: np.ndarray) -> None
         o = b_off[b]
         kind = b_aero[b]
         rigid = b_rigid[b]
-        r0, r1, r2 = y[o], y[o + 1], y[o + 2]
-        u0, u1, u2 = y[o + 3], y[o + 4], y[o + 5]
-        px, py, pz = b_aero_pt[b, 0], b_aero_pt[b, 1], b_aero_pt[b, 2]
-        if rigid == 1 and (px != 0.0 or py != 0.0 or pz != 0.0):
-            # the body's air data (angle of attack, dynamic pressure, Mach, wind, density)
-            # at the point p (the canopy): r + R p, v + R (w x p)
-            w0, w1, w2 = y[o + 10], y[o + 11], y[o + 12]
-            c0, c1, c2 = w1 * pz - w2 * py, w2 * px - w0 * pz, w0 * py - w1 * px
-            r0 += Rs[b, 0, 0] * px + Rs[b, 0, 1] * py + Rs[b, 0, 2] * pz
-            r1 += Rs[b, 1, 0] * px + Rs[b, 1, 1] * py + Rs[b, 1, 2] * pz
-            r2 += Rs[b, 2, 0] * px + Rs[b, 2, 1] * py + Rs[b, 2, 2] * pz
-            u0 += Rs[b, 0, 0] * c0 + Rs[b, 0, 1] * c1 + Rs[b, 0, 2] * c2
-            u1 += Rs[b, 1, 0] * c0 + Rs[b, 1, 1] * c1 + Rs[b, 1, 2] * c2
-            u2 += Rs[b, 2, 0] * c0 + Rs[b, 2, 1] * c1 + Rs[b, 2, 2] * c2
-        rn = np.sqrt(r0 * r0 + r1 * r1 + r2 * r2)
-        alt = rn - ellipsoid_radius(r0, r1, r2, pl[1], pl[4])  # above the datum
-        rho, a = atmos_lookup(alt, atm_sc, atm_tab)
+        rho, a = _air_velocity(
+            y, o, rigid, b, b_aero_pt, Rs, pl, atm_sc, atm_tab, wind_sc, wind_tab,
+            kind != AERO_NONE, E, vr,
+        )  # fmt: skip
         diag[b, DB_RHO] = rho
         if kind == AERO_NONE:
             continue
-        # air-relative velocity: inertial minus co-rotating atmosphere minus wind
-        om = pl[3]
-        vr[0] = u0 + om * r1
-        vr[1] = u1 - om * r0
-        vr[2] = u2
-        we, wn = _wind(rn - pl[7], wind_sc, wind_tab)  # against height above ground
-        if we != 0.0 or wn != 0.0:
-            local_enu_axes(y[o : o + 3], E)  # the CG's local axes (p turns them by < 1e-5 rad)
-            for k in range(3):
-                vr[k] -= we * E[0, k] + wn * E[1, k]
         V = np.sqrt(vr[0] ** 2 + vr[1] ** 2 + vr[2] ** 2)
         if V < 1e-9:
             continue

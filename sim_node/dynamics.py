@@ -28,9 +28,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from edl_core.jit import njit
+from edl_core.jit import fma, njit
 
-from .aero import _aero, _inflation, inflation_ratio, interp1, wind_lookup  # noqa: F401
+from .aero import _aero, _inflation, inflation_ratio, interp1, mach_at, wind_lookup  # noqa: F401
 from .junction import _point_state, line_tension
 from .junction import solve as solve_junction
 from .mars import gravity_xyz
@@ -208,6 +208,22 @@ def diagnose(
     what the integration carries (the lines' peak tensions diag_l[:, 2], the junction's
     warm start and counters) is left as it was; dy is scratch. One compiled call."""
     _diagnose_flat(t, y, M.fb, M.ib, M.lay, dy, diag_b, diag_l)
+
+
+@njit
+def _probe_flat(fb, ib, lay, y, b, ground_radius, E, vr) -> tuple[float, float]:
+    M = from_flat(fb, ib, lay)
+    o = M.b_off[b]
+    # |r| as edl_core.rotation.norm (numpy's dot product: fused, left to right)
+    r = np.sqrt(fma(y[o + 2], y[o + 2], fma(y[o + 1], y[o + 1], y[o] * y[o])))
+    return mach_at(y, M, b, E, vr), r - ground_radius
+
+
+def probe(M: Model, y: np.ndarray, b: int, ground_radius: float) -> tuple[float, float]:
+    """(Mach, CG height above the ground sphere [m]) of body b at y: the Mach number the
+    right-hand side would put in DB_MACH, without evaluating the rest of it (nothing in
+    the model or the diagnostics moves). One compiled call."""
+    return _probe_flat(M.fb, M.ib, M.lay, y, b, ground_radius, np.empty((3, 3)), np.empty(3))
 
 
 @njit

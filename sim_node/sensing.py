@@ -63,14 +63,12 @@ class Sensing:
 
     def probe(self) -> tuple[float, float]:
         """(Mach, CG height above ground) of the body carrying the lander at the current
-        cycle, exactly as truth() reports them, without building the whole snapshot."""
-        self._diagnose()
+        cycle, exactly as truth() reports them, without building the whole snapshot or
+        evaluating the whole right-hand side (dynamics.probe)."""
         i = self.train.carrier_of("lander")
         if i < 0:
             return 0.0, float("nan")
-        o = int(self.model.b_off[i])
-        r = float(norm(self.y[o : o + 3]))
-        return float(self.diag_b[i, dyn.DB_MACH]), r - self.env.ground_radius
+        return dyn.probe(self.model, self.y, i, self.env.ground_radius)
 
     def discrete(self) -> DiscreteSample:
         """The discrete switches at the current cycle: leg touchdown sensors close when a

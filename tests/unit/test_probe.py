@@ -1,0 +1,71 @@
+"""The truth's cheap probe (sim_node.dynamics.probe: the carrier's Mach number and height,
+which the scripted commander reads every cycle) against the full snapshot: over the whole
+scripted EDL, E-10 min to touchdown (coast, entry, the parachute with its lines, the
+powered descent on the lander alone), calm and in the 2 km shear profile, the Mach
+number equals truth()'s to the last bit and the height equals the norm the snapshot's
+position gives to round-off. Reading it moves nothing: the run flown with a probe every
+cycle and the run flown reading it only when asked give the same state."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from edl_bench import cores
+from edl_bench.scenario import load_scenario
+from edl_core.rotation import norm
+
+# agl: the snapshot sums |r|^2 in its own order (np.einsum), the probe as numpy's dot
+# product: they may differ by a rounding of |r| ~ 3.4e6 m, 4.7e-10 m per ulp.
+AGL_TOL = 2e-9  # [m]
+
+
+def _scripted(winds: str):
+    spec = load_scenario("scripted")
+    files = dict(spec.truth.files)
+    files["winds"] = files["winds"].parent / f"{winds}.yaml"
+    return dataclasses.replace(spec, truth=dataclasses.replace(spec.truth, files=files))
+
+
+@pytest.mark.parametrize("winds", ["calm", "shear_2km"])
+def test_probe_equals_the_snapshot_over_the_whole_edl(winds):
+    spec = _scripted(winds)
+    sim = cores.make_sim(spec, 0)
+    script = cores.make_commander(spec, sim)
+    seen, wind_seen = set(), 0.0
+    while not sim.finished:
+        mach, agl = sim.probe()
+        if sim.cycle % 7 == 0:
+            tr = sim.truth()
+            i = sim.train.carrier_of("lander")
+            b = tr.bodies[i]
+            assert mach == b.mach, (sim.cycle, mach, b.mach)
+            o = int(sim.model.b_off[i])
+            assert agl == norm(sim.y[o : o + 3]) - sim.env.ground_radius
+            assert math.isclose(agl, b.altitude_agl, abs_tol=AGL_TOL), sim.cycle
+            seen.add(len(sim.train.bodies))
+            wind_seen = max(wind_seen, float(np.linalg.norm(tr.wind_enu)))
+            assert mach == sim.probe()[0]  # the snapshot moved nothing the probe reads
+        sim.apply(script.command_at(sim.cycle, sim.t, mach, agl))
+        sim.advance()
+    assert {1, 4}.issubset(seen)  # the capsule alone and the train on its lines
+    assert (wind_seen > 1.0) == (winds != "calm")  # [m/s] the shear was flown through
+
+
+def test_probing_moves_nothing():
+    spec = load_scenario("scripted")
+    a, b = cores.make_sim(spec, 0), cores.make_sim(spec, 0)
+    sa, sb = cores.make_commander(spec, a), cores.make_commander(spec, b)
+    for _ in range(400):
+        m, h = a.probe()
+        for _ in range(3):
+            a.probe()
+        a.apply(sa.command_at(a.cycle, a.t, m, h))
+        a.advance()
+        m, h = b.probe()
+        b.apply(sb.command_at(b.cycle, b.t, m, h))
+        b.advance()
+    assert np.array_equal(a.y, b.y) and np.array_equal(a.diag_b, b.diag_b)
