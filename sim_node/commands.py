@@ -71,10 +71,16 @@ class Commands:
         n0 = len(self.pending_events)
         self.radar_power = bool(cmd.radar_power)
         if not cmd.pyro and self._all_off(cmd.rcs_on_time, cmd.engine_duty):
-            self.rcs_frac[:] = 0.0  # the common case
+            # the common case; already off with the wrenches set for it: nothing to do
+            # (nothing but apply writes the fractions; a new model clears _wrench_key)
+            if self._cmd_off and self._wrench_key is not None:
+                return []
+            self.rcs_frac[:] = 0.0
             self.engine_duty[:] = 0.0
+            self._cmd_off = True
             self._set_wrenches()
             return []
+        self._cmd_off = False
         self.rcs_frac = np.clip(
             self._check_list(cmd.rcs_on_time, self.vehicle.rcs.n, "rcs_on_time") / self.dt, 0.0, 1.0
         )
@@ -129,7 +135,7 @@ class Commands:
 
     def _burn(self) -> None:
         """Propellant used by the engines over the cycle leaves the lander."""
-        if self.propellant <= 0 or not self.engine_duty.any():
+        if self.propellant <= 0 or self._cmd_off or not self.engine_duty.any():
             return
         dm = min(self.vehicle.engines.mass_flow(self.engine_duty) * self.dt, self.propellant)
         self.propellant -= dm

@@ -110,6 +110,7 @@ class TruthSim(Sensing, Commands):
         self.t_leg_deploy = -1e9
         self.rcs_frac = np.zeros(self.vehicle.rcs.n)
         self.engine_duty = np.zeros(self.vehicle.engines.n)
+        self._cmd_off = False  # rcs_frac and engine_duty known all zero (Commands.apply)
         self.propellant = self.vehicle.propellant
         self.entered = False
         self._last_imu = ImuSample(0, 0.0, 0.0, np.zeros(3), np.zeros(3), True)
@@ -278,8 +279,7 @@ class TruthSim(Sensing, Commands):
                 break
             n = max(1, math.ceil(rem / (self.dt / self._substeps(t)) - 1e-9))
             h = rem / n
-        q = self.diag_b[:, dyn.DB_QBAR]
-        self._q_end = float(np.maximum.reduce(q)) if len(q) else 0.0  # as q.max()
+        self._q_end = _max_nan(self.diag_b[:, dyn.DB_QBAR].tolist())
         if y_start is not None and self.model is model_start:
             self._settle(y_start, t_start, t_end)
         slack = int(self.model.jn_stat[dyn.JS_SLACK])
@@ -289,8 +289,15 @@ class TruthSim(Sensing, Commands):
         self.cycle += 1
         self.t = self.cycle * self.dt
         self._burn()
-        ideal = ImuSample(
-            self.cycle, self.t, self.dt, self.y[-6:-3].copy(), self.y[-3:].copy(), True
+        # ImuSample(cycle, t, dt, dv, dth, True) without the constructor's call
+        ideal = object.__new__(ImuSample)
+        ideal.__dict__.update(
+            cycle=self.cycle,
+            t=self.t,
+            dt=self.dt,
+            delta_v=self.y[-6:-3].copy(),
+            delta_angle=self.y[-3:].copy(),
+            valid=True,
         )
         self.ideal_imu = ideal
         self._last_imu = self.imu_model.measure(ideal) if self.imu_model else ideal
@@ -376,3 +383,14 @@ class TruthSim(Sensing, Commands):
         if r <= self.interface_radius:
             self.entered = True
             self._event(Ev.ENTRY, f"entry interface crossed (radius {r:.0f} m)")
+
+
+def _max_nan(vals: list[float]) -> float:
+    """max of a short list as np.maximum.reduce gives it: a NaN anywhere wins; 0 if empty."""
+    if not vals:
+        return 0.0
+    m = vals[0]
+    for v in vals[1:]:
+        if v > m or v != v:
+            m = v
+    return m

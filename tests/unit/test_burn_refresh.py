@@ -92,3 +92,32 @@ def test_an_all_zero_command_is_the_common_case_and_a_bad_one_still_a_fault():
         assert [e.name for e in evs] == ["fault_command"], bad
     sim.apply(Command(0, 0.0, engine_duty=[0.5] * n_eng))
     assert sim.engine_duty.tolist() == [0.5] * n_eng  # a non-zero command acts
+
+
+def test_off_on_off_sets_the_wrenches_each_time():
+    """An all-off command after an all-off one changes nothing (the fast path returns at
+    once); after thrusters were on it clears their wrench; a new model (a repack) after
+    off gets its wrenches set; the engines burn only while commanded."""
+    from edl_core.contract import Command
+
+    sim = make_sim(load_scenario("drop"), 0)
+    i = sim.train.carrier_of("lander")
+    n_rcs, n_eng = sim.vehicle.rcs.n, sim.vehicle.engines.n
+    M = sim.model
+    off = Command(0, 0.0)
+    sim.apply(off)
+    sim.apply(off)
+    assert not M.b_fext.any() and not M.b_mext.any()
+    sim.apply(Command(0, 0.0, rcs_on_time=[0.05] + [0.0] * (n_rcs - 1)))
+    assert M.b_fext[i].any() and M.b_mext[i].any()
+    sim.apply(off)
+    assert not M.b_fext.any() and not M.b_mext.any()
+    sim.apply(Command(0, 0.0, engine_duty=[1.0] * n_eng))
+    f_on = M.b_fext[i].copy()
+    p0 = sim.propellant
+    sim.advance()
+    assert sim.propellant < p0 and np.any(f_on != 0.0)
+    sim.apply(off)
+    p1 = sim.propellant
+    sim.advance()
+    assert sim.propellant == p1 and not sim.model.b_fext.any()
