@@ -31,10 +31,15 @@ def norm(a: np.ndarray) -> float:
     return math.sqrt(float(a @ a))
 
 
+def _f64(a) -> bool:
+    return type(a) is np.ndarray and a.dtype == np.float64
+
+
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """a x b of two 3-vectors (np.cross is slow on single vectors)."""
-    a0, a1, a2 = a
-    b0, b1, b2 = b
+    # as Python floats (the same IEEE products as on numpy scalars, without their cost)
+    a0, a1, a2 = a.tolist() if _f64(a) else a
+    b0, b1, b2 = b.tolist() if _f64(b) else b
     return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 
@@ -57,8 +62,8 @@ def dcm_from_quat(q: np.ndarray) -> np.ndarray:
 
 def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Hamilton product a (x) b, both scalar-last."""
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
+    ax, ay, az, aw = a.tolist() if _f64(a) else a
+    bx, by, bz, bw = b.tolist() if _f64(b) else b
     return np.array(
         [
             aw * bx + bw * ax + ay * bz - az * by,

@@ -39,6 +39,14 @@ def _finite(*vals) -> bool:
     return True
 
 
+def _vec3(a) -> bool:
+    return type(a) is np.ndarray and a.shape == (3,) and a.dtype == np.float64
+
+
+def _finite3(xs: list[float]) -> bool:
+    return math.isfinite(xs[0]) and math.isfinite(xs[1]) and math.isfinite(xs[2])
+
+
 def check_imu(
     imu: ImuSample | None,
     k: int,
@@ -61,11 +69,16 @@ def check_imu(
         ]
     if not imu.valid:
         return None, [("imu_invalid", f"IMU flagged cycle {imu.cycle} invalid; dead-reckoning")]
-    if np.shape(imu.delta_v) != (3,) or np.shape(imu.delta_angle) != (3,):
+    dv, da = imu.delta_v, imu.delta_angle
+    if _vec3(dv) and _vec3(da):  # the common case: float64 3-vectors, checked as floats
+        ok = _finite3(dv.tolist()) and _finite3(da.tolist()) and _finite(imu.dt, imu.t)
+    elif np.shape(dv) != (3,) or np.shape(da) != (3,):
         return None, [
             ("imu_format", f"IMU cycle {imu.cycle}: increments are not 3-vectors; rejected")
         ]
-    if not _finite(imu.delta_v, imu.delta_angle, imu.dt, imu.t):
+    else:
+        ok = _finite(dv, da, imu.dt, imu.t)
+    if not ok:
         return None, [
             (
                 "imu_nan",
@@ -121,7 +134,8 @@ def check_radar(
     # a shallow copy (as dataclasses.replace, without re-running the constructor)
     r = object.__new__(RadarOut)
     r.__dict__.update(radar.__dict__)
-    r.velocity = np.asarray(radar.velocity, float).copy()
+    v = radar.velocity
+    r.velocity = v.copy() if _vec3(v) else np.asarray(v, float).copy()
     if r.altitude_valid and not (math.isfinite(r.altitude) and 0.0 <= r.altitude <= max_alt):
         faults.append(
             (

@@ -319,7 +319,7 @@ class Navigator:
 
     def altitude_above_datum(self) -> float:
         """[m] height above the datum ellipsoid along the geocentric radius."""
-        x, y, z = self.r
+        x, y, z = self.r.tolist()
         a, b = self.p.req, self.p.rpol
         r2 = x * x + y * y + z * z
         return math.sqrt(r2) - a * b / math.sqrt((b * b * (x * x + y * y) + a * a * z * z) / r2)
@@ -331,20 +331,24 @@ class Navigator:
     def state(self, cycle: int) -> NavState:
         o = self._out
         state_outputs(self.q, self.r, self.v, self.P, self.p.omega, o)
-        return NavState(
+        o6, o7, o8 = o[6:9].tolist()
+        # NavState(t=..., ...) without the constructor's call, fields in their order
+        s = object.__new__(NavState)
+        s.__dict__.update(
             t=self.t,
             r_mci=self.r.copy(),
             v_mci=self.v.copy(),
             q_body_mci=self.q.copy(),
             w_body=self.w_body.copy(),
             f_body=self.f_body.copy(),
-            altitude=float(o[8]) - self.p.ground_radius,
+            altitude=o8 - self.p.ground_radius,
             v_enu=o[0:3].copy(),
             up_body=o[3:6].copy(),
             mass=self.mass,
             valid=True,
             cycle=cycle,
-            altitude_sigma=math.sqrt(max(float(o[6]), 0.0)),
-            velocity_sigma=math.sqrt(max(float(o[7]), 0.0)),
+            altitude_sigma=math.sqrt(max(o6, 0.0)),
+            velocity_sigma=math.sqrt(max(o7, 0.0)),
             radar_age=math.inf if self.t_radar is None else self.t - self.t_radar,
         )
+        return s

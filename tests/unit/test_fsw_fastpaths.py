@@ -1,0 +1,92 @@
+"""The flight software's per-cycle shortcuts give what the general code gives: the
+a-priori speed of sound as np.interp, the navigation state as its dataclass constructor,
+the IMU check's float64 path as its general path (for good samples and for each kind of
+bad one)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from edl_bench import cores
+from edl_bench.scenario import load_scenario
+from edl_core.contract import ImuSample
+from fsw_node.faults import check_imu
+from fsw_node.nav_state import NavState
+
+
+@pytest.fixture(scope="module")
+def fsw():
+    return cores.make_fsw(load_scenario("nominal"), 0)
+
+
+def test_speed_of_sound_equals_np_interp(fsw):
+    s = fsw.sound
+    rng = np.random.default_rng(2)
+    lo, hi = float(s.h[0]), float(s.h[-1])
+    hs = list(rng.uniform(lo - 1e4, hi + 1e4, 20000)) + list(s.h) + [lo, hi, -math.inf, math.inf]
+    hs += [float(np.nextafter(x, d)) for x in s.h for d in (-math.inf, math.inf)]
+    for h in hs:
+        assert s(h) == float(np.interp(h, s.h, s.a)), h
+    assert math.isnan(s(math.nan))
+
+
+def test_navigation_state_equals_the_constructors(fsw):
+    nav = fsw.nav
+    got = nav.state(7)
+    o = np.zeros(9)
+    from fsw_node.kernels import state_outputs
+
+    state_outputs(nav.q, nav.r, nav.v, nav.P, nav.p.omega, o)
+    want = NavState(
+        t=nav.t,
+        r_mci=nav.r.copy(),
+        v_mci=nav.v.copy(),
+        q_body_mci=nav.q.copy(),
+        w_body=nav.w_body.copy(),
+        f_body=nav.f_body.copy(),
+        altitude=float(o[8]) - nav.p.ground_radius,
+        v_enu=o[0:3].copy(),
+        up_body=o[3:6].copy(),
+        mass=nav.mass,
+        valid=True,
+        cycle=7,
+        altitude_sigma=math.sqrt(max(float(o[6]), 0.0)),
+        velocity_sigma=math.sqrt(max(float(o[7]), 0.0)),
+        radar_age=math.inf if nav.t_radar is None else nav.t - nav.t_radar,
+    )
+    assert [f.name for f in dataclasses.fields(got)] == list(vars(got))
+    for f in dataclasses.fields(want):
+        a, b = getattr(got, f.name), getattr(want, f.name)
+        assert type(a) is type(b), f.name
+        if isinstance(b, np.ndarray):
+            assert a.tolist() == b.tolist()
+            owned = (nav.r, nav.v, nav.q, nav.w_body, nav.f_body, nav._out)
+            assert not any(np.shares_memory(a, x) for x in owned), f.name  # copies
+        elif isinstance(b, float) and math.isnan(b):
+            assert math.isnan(a)
+        else:
+            assert a == b, f.name
+
+
+@pytest.mark.parametrize(
+    "dv,dth",
+    [
+        ([0.1, -0.2, 0.3], [1e-4, 2e-4, -3e-4]),  # good
+        ([0.1, math.nan, 0.3], [1e-4, 2e-4, -3e-4]),  # a NaN
+        ([0.1, -0.2, 0.3], [1e-4, math.inf, -3e-4]),  # an infinity
+        ([0.1, -0.2], [1e-4, 2e-4, -3e-4]),  # not a 3-vector
+        ([500.0, 0.0, 0.0], [0.0, 0.0, 0.0]),  # implausible specific force
+    ],
+)
+def test_imu_check_float64_path_equals_the_general_one(dv, dth):
+    args = (3, 2, 0.05, 300.0, 5.0, 2)
+    as_arrays = ImuSample(3, 0.15, 0.05, np.array(dv), np.array(dth))
+    as_lists = ImuSample(3, 0.15, 0.05, list(dv), list(dth))  # the general path
+    a, fa = check_imu(as_arrays, *args)
+    b, fb = check_imu(as_lists, *args)
+    assert fa == fb
+    assert (a is None) == (b is None)
