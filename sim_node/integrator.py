@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from edl_core.jit import njit
+from edl_core.jit import fma, njit
 
 from .dynamics import Model, Work, make_work, rhs_ws
 from .junction import spring_point
@@ -320,6 +320,25 @@ def stop_value(
 @njit
 def _point_position_flat(fb, ib, lay, y, b, p, out) -> None:
     point_position_m(from_flat(fb, ib, lay), y, b, p, out)
+
+
+@njit
+def _points_below_flat(fb, ib, lay, y, b, pts, ground_radius, out) -> None:
+    M = from_flat(fb, ib, lay)
+    p = np.empty(3)
+    for j in range(pts.shape[0]):
+        point_position_m(M, y, b, pts[j], p)
+        # |p| as edl_core.rotation.norm (numpy's dot product: fused, left to right)
+        r = np.sqrt(fma(p[2], p[2], fma(p[1], p[1], p[0] * p[0])))
+        out[j] = r - ground_radius <= 0.0
+
+
+def points_below(
+    M: Model, y: np.ndarray, b: int, pts: np.ndarray, ground_radius: float, out: np.ndarray
+) -> None:
+    """out[j] = point pts[j] (body frame, rel. CG) of body b is on or below the ground
+    sphere of `ground_radius` [m] (out: bool, one per point). One compiled call."""
+    _points_below_flat(M.fb, M.ib, M.lay, y, b, pts, ground_radius, out)
 
 
 def point_position(M: Model, y: np.ndarray, b: int, p: np.ndarray, out: np.ndarray) -> None:

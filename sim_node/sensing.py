@@ -12,19 +12,29 @@ from edl_core.contract import DiscreteSample, Event, ImuSample, Touchdown, Truth
 from edl_core.rotation import dcm_from_quat, norm
 
 from . import dynamics as dyn
-from .integrator import point_position
+from .integrator import points_below
 from .outputs import truth_snapshot
 
 
 class Sensing:
     def _footpads(self, b: int) -> np.ndarray:
+        """The footpads of body b (body frame, relative to its CG) [m]: (3, 3), the same
+        array while the legs' state and the body's CG stay as they are (callers only read
+        it: the compiled stop function and points_below)."""
+        cg = self.train.bodies[b].cg
+        key = (self.legs_deployed, cg.tobytes())
+        cache = getattr(self, "_pads_cache", None)
+        if cache is not None and cache[0] == key:
+            return cache[1]
         v = self.vehicle
         st = v.footpad_station if self.legs_deployed else v.stowed_footpad_station
         ang = v.footpad_clock
         pts = np.column_stack(
             [np.full(3, st), v.footpad_radius * np.cos(ang), v.footpad_radius * np.sin(ang)]
         )
-        return np.ascontiguousarray(pts - self.train.bodies[b].cg)
+        pts = np.ascontiguousarray(pts - cg)
+        self._pads_cache = (key, pts)
+        return pts
 
     def _touchdown_record(self, t: float) -> Touchdown:
         i = self.train.carrier_of("lander")
@@ -78,12 +88,9 @@ class Sensing:
         i = train.carrier_of("lander")
         contact = [False, False, False]
         if i >= 0 and self.legs_deployed:
-            pts = self._footpads(i)
-            p = np.zeros(3)
-            ground = self.env.ground_radius
-            for j in range(3):
-                point_position(self.model, self.y, i, pts[j], p)
-                contact[j] = bool(norm(p) - ground <= 0.0)
+            below = np.zeros(3, dtype=np.bool_)
+            points_below(self.model, self.y, i, self._footpads(i), self.env.ground_radius, below)
+            contact = below.tolist()
             if 0.0 <= self.t - self.t_leg_deploy <= self.vehicle.leg_deploy_transient:
                 contact = [True, True, True]
         alone = i >= 0 and train.bodies[i].parts == ("lander",)
