@@ -47,13 +47,26 @@ class Thrusters:
 
     def wrench(self, fraction: np.ndarray, cg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Cycle-average body force [N] and moment about `cg` [N m] for per-thruster
-        on-fractions in [0, 1]."""
+        on-fractions in [0, 1] (the last call's result kept: each powered cycle's burn
+        builds a new model and sets the same wrench on it again)."""
         f = np.clip(np.asarray(fraction, dtype=float), 0.0, 1.0)
-        F = (f[:, None] * self.directions * self.thrust).sum(axis=0)
-        M = (np.cross(self.positions - cg, self.directions) * (f * self.thrust)[:, None]).sum(
-            axis=0
-        )
-        return F, M
+        key = (f.tobytes(), np.asarray(cg, dtype=float).tobytes())
+        last = self.__dict__.get("_wrench_last")  # a new model sets the same one again
+        if last is None or last[0] != key:
+            F = (f[:, None] * self.directions * self.thrust).sum(axis=0)
+            M = (self._arms(cg) * (f * self.thrust)[:, None]).sum(axis=0)
+            last = self.__dict__["_wrench_last"] = (key, F, M)
+        return last[1].copy(), last[2].copy()
+
+    def _arms(self, cg: np.ndarray) -> np.ndarray:
+        """(positions - cg) x directions [m], per thruster: the same while the CG stays
+        (the last CG's kept)."""
+        key = np.asarray(cg, dtype=float).tobytes()
+        last = self.__dict__.get("_arms_last")
+        if last is None or last[0] != key:
+            last = (key, np.cross(self.positions - cg, self.directions))
+            self.__dict__["_arms_last"] = last
+        return last[1]
 
     def mass_flow(self, fraction: np.ndarray) -> float:
         """Propellant flow [kg/s] at the given on-fractions."""

@@ -121,3 +121,23 @@ def test_off_on_off_sets_the_wrenches_each_time():
     p1 = sim.propellant
     sim.advance()
     assert sim.propellant == p1 and not sim.model.b_fext.any()
+
+
+def test_thruster_wrench_cache_follows_the_fractions_and_the_cg():
+    """Thrusters.wrench keeps its last result: any change of the fractions or the CG
+    computes it again (equal to a fresh thruster set's), and callers get their own arrays."""
+    import copy
+
+    sim = make_sim(load_scenario("drop"), 0)
+    th = sim.vehicle.engines
+    rng = np.random.default_rng(5)
+    cgs = [np.array([1.0, 0.0, 0.0]), np.array([1.0, 0.01, 0.0])]
+    fracs = [rng.uniform(0, 1, th.n), rng.uniform(0, 1, th.n)]
+    for f, cg in [(0, 0), (0, 0), (1, 0), (1, 1), (0, 1), (0, 0)]:
+        fresh = copy.deepcopy(th)
+        fresh.__dict__.pop("_wrench_last", None)
+        fresh.__dict__.pop("_arms_last", None)
+        got, want = th.wrench(fracs[f], cgs[cg]), fresh.wrench(fracs[f], cgs[cg])
+        assert got[0].tolist() == want[0].tolist() and got[1].tolist() == want[1].tolist()
+        got[0][:] = np.nan  # the caller's own arrays
+    assert np.isfinite(th.wrench(fracs[0], cgs[0])[0]).all()
