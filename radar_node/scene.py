@@ -20,7 +20,7 @@ import numpy as np
 from edl_core.contract import BodyTruth
 from edl_core.rotation import cross, dcm_from_quat, norm
 
-from .geometry import disk_range_in_beam, ray_sphere
+from .beam_kernel import beam_ranges
 from .parameters import RadarParams
 
 # Numerical tolerance (not physical): |q| of a unit quaternion from the truth.
@@ -63,6 +63,8 @@ class Scene:
         self.ground_radius = ground_radius
         self.centre_enu = np.array([0.0, 0.0, -ground_radius])
         self.spin_enu = np.asarray(spin_enu, float)  # [rad/s] Mars spin, site ENU
+        self._cos_half = np.array([math.cos(h) for h in params.beam_half_width])
+        self._cos_max_inc = math.cos(params.max_incidence)
 
     def _rel_rate(self, b: BodyTruth, R: np.ndarray) -> np.ndarray:
         """Body rate relative to the ground [rad/s], body axes."""
@@ -89,29 +91,32 @@ class Scene:
         """Per beam, the first thing it meets (`others`: the target bodies present;
         `radii`: their disk radii [m], the parameter file's unless given)."""
         radii = self.p.targets if radii is None else radii
-        out = []
-        cos_max_inc = math.cos(self.p.max_incidence)
+        n = len(self.p.beams)
         # each target disk's centre and normal (its body +x), the same for every beam
-        disks = [
-            (b, np.asarray(b.position_enu, float), dcm_from_quat(b.orientation_enu)[:, 0])
-            for b in others
-        ]
-        for d_ant, half in zip(self.p.beams, self.p.beam_half_width, strict=True):
-            d = pose.A @ d_ant
-            cos_nadir = -float(np.dot(d, pose.up))
-            rng = ray_sphere(pose.p, d, self.centre_enu, self.ground_radius)
-            target, v_t = "ground", np.zeros(3)
-            if math.isfinite(rng):
-                n = pose.p + rng * d - self.centre_enu
-                if -float(np.dot(d, n)) / float(norm(n)) < cos_max_inc:
-                    rng = math.inf  # grazing: no usable echo from the ground
-            for b, centre, normal in disks:
-                s = disk_range_in_beam(pose.p, d, half, centre, normal, radii[b.name])
-                if s < rng:
-                    rng, target = s, b.name
-                    v_t = self.point_velocity(b, pose.p + s * d)
-            if math.isfinite(rng):
-                out.append(Hit(rng, target, float(np.dot(d, pose.v - v_t)), cos_nadir))
+        k = len(others)
+        C, N, rad = np.empty((k, 3)), np.empty((k, 3)), np.empty(k)
+        for j, b in enumerate(others):
+            C[j] = b.position_enu
+            N[j] = dcm_from_quat(b.orientation_enu)[:, 0]
+            rad[j] = radii[b.name]
+        D = np.empty((n, 3))
+        for i, d_ant in enumerate(self.p.beams):
+            D[i] = pose.A @ d_ant  # beam by beam, as numpy's matrix-vector product
+        rng, tgt, cos_nadir = np.empty(n), np.empty(n, dtype=np.int64), np.empty(n)
+        beam_ranges(
+            pose.p, pose.up, D, self._cos_half, self.centre_enu, self.ground_radius,
+            self._cos_max_inc, C, N, rad, rng, tgt, cos_nadir,
+        )  # fmt: skip
+        out = []
+        rows = zip(rng.tolist(), tgt.tolist(), cos_nadir.tolist(), strict=True)
+        for i, (r, j, cn) in enumerate(rows):
+            if not math.isfinite(r):
+                out.append(Hit(math.inf, "none", math.nan, cn))
+                continue
+            d = D[i]
+            if j < 0:
+                out.append(Hit(r, "ground", float(np.dot(d, pose.v)), cn))  # v_t = 0
             else:
-                out.append(Hit(math.inf, "none", math.nan, cos_nadir))
+                v_t = self.point_velocity(others[j], pose.p + r * d)
+                out.append(Hit(r, others[j].name, float(np.dot(d, pose.v - v_t)), cn))
         return out

@@ -2,7 +2,8 @@
 replaced, written out here as the reference: the same attitude errors and on-times to the
 last bit over random states, cycle after cycle (carried pulse trains, the latched drag
 mode), and at the edges (a zero error, a 180 deg error, a NaN). Bit for bit only where
-numpy's BLAS sums as the kernel does (BLAS_FMA below); within round-off everywhere.
+numpy's BLAS sums as the kernel does (tests/unit/_fma_premise.py); within round-off
+everywhere.
 
 The one arithmetic the kernel does not take from numpy is libm's acos and atan2 for
 numpy's own vectorised ones (they differ in the last bit in about 1 case in 10 on a CPU
@@ -16,9 +17,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _fma_premise import bitwise
 from scipy.spatial.transform import Rotation
 
-from edl_core.jit import fma
 from edl_core.rotation import cross, dcm_from_quat, norm
 from fsw_node.control import EntryAttitudeControl, load_control
 from fsw_node.control_entry import axis_rate_change
@@ -126,31 +127,6 @@ def _nav(rng, q, atm: bool) -> NavState:
         f_body=(rng.normal(0.0, 5.0, 3) if atm else rng.normal(0.0, 0.005, 3)),
         valid=True,
     )
-
-
-def _blas_is_fma_left_to_right() -> bool:
-    """The premise of the kernel's products: numpy's R.T @ H, R.T @ v and a @ a on this
-    machine are fma(a2, b2, fma(a1, b1, a0 * b0)). It holds for OpenBLAS's kernels on
-    x86-64 CPUs with FMA (this project's machines); another BLAS or CPU may sum in
-    another order, and the bit-for-bit tests below are then undefined (skipped, with
-    this named), while the tolerance test still runs."""
-    rng = np.random.default_rng(11)
-    for _ in range(300):
-        R, H, v = rng.standard_normal((3, 3)), rng.standard_normal((3, 3)), rng.standard_normal(3)
-        M = R.T @ H
-        for i in range(3):
-            if float(v @ R[:, i]) != fma(v[2], R[2, i], fma(v[1], R[1, i], v[0] * R[0, i])):
-                return False
-            for j in range(3):
-                if M[i, j] != fma(R[2, i], H[2, j], fma(R[1, i], H[1, j], R[0, i] * H[0, j])):
-                    return False
-    return True
-
-
-BLAS_FMA = _blas_is_fma_left_to_right()
-bitwise = pytest.mark.skipif(
-    not BLAS_FMA, reason="numpy's BLAS here does not sum 3-term products as fma chains"
-)
 
 
 def test_errors_agree_with_the_numpy_form_within_round_off():

@@ -1,0 +1,120 @@
+"""What each beam meets, compiled (edl_core.jit; EDL_NO_JIT=1 runs it as plain Python):
+the ground sphere and the target disks along every beam in one call. The geometry is
+geometry.py's (ray_sphere, disk_range_in_beam), written here allocation-free with the
+same arithmetic in the same order, so the ranges are the same to the last bit
+(tests/unit/test_beam_kernel.py): dot products as numpy's (OpenBLAS: fused
+multiply-adds, left to right; edl_core.jit.fma), norms as edl_core.rotation.norm,
+everything else elementwise.
+
+Frames as scene.py: ENU at the landing site, unit beam directions in ENU.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from edl_core.jit import fma, njit
+
+from .geometry import _PARALLEL_COS
+
+
+@njit
+def _dot(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float) -> float:
+    return fma(a2, b2, fma(a1, b1, a0 * b0))
+
+
+@njit
+def _ray_sphere(p, d, c0, c1, c2, radius) -> float:
+    """geometry.ray_sphere."""
+    m0, m1, m2 = p[0] - c0, p[1] - c1, p[2] - c2
+    b = _dot(m0, m1, m2, d[0], d[1], d[2])
+    c = _dot(m0, m1, m2, m0, m1, m2) - radius * radius
+    if c <= 0.0:
+        return 0.0
+    disc = b * b - c
+    if disc < 0.0 or b >= 0.0:
+        return math.inf
+    return c / (-b + math.sqrt(disc))
+
+
+@njit
+def _disk_range(p, d, cos_half, cen, nor, radius) -> float:
+    """geometry.disk_range_in_beam with cos(half_width) given."""
+    p0, p1, p2 = p[0], p[1], p[2]
+    d0, d1, d2 = d[0], d[1], d[2]
+    c0, c1, c2 = cen[0], cen[1], cen[2]
+    n0, n1, n2 = nor[0], nor[1], nor[2]
+    # ray_disk
+    den = _dot(d0, d1, d2, n0, n1, n2)
+    s = math.inf
+    if not abs(den) < _PARALLEL_COS:
+        s = _dot(c0 - p0, c1 - p1, c2 - p2, n0, n1, n2) / den
+        if s < 0.0:
+            s = math.inf
+        else:
+            e0, e1, e2 = p0 + s * d0 - c0, p1 + s * d1 - c1, p2 + s * d2 - c2
+            if not math.sqrt(_dot(e0, e1, e2, e0, e1, e2)) <= radius:
+                s = math.inf
+    if math.isfinite(s):
+        return s
+    # disk_point_nearest_beam
+    s = _dot(c0 - p0, c1 - p1, c2 - p2, d0, d1, d2)
+    if not s > 0.0:  # Python's max(0.0, s)
+        s = 0.0
+    h0, h1, h2 = p0 + s * d0, p1 + s * d1, p2 + s * d2
+    k = _dot(h0 - c0, h1 - c1, h2 - c2, n0, n1, n2)
+    h0, h1, h2 = h0 - k * n0, h1 - k * n1, h2 - k * n2
+    o0, o1, o2 = h0 - c0, h1 - c1, h2 - c2
+    n = math.sqrt(_dot(o0, o1, o2, o0, o1, o2))
+    if n > radius:
+        f = radius / n
+        o0, o1, o2 = o0 * f, o1 * f, o2 * f
+    q0, q1, q2 = c0 + o0, c1 + o1, c2 + o2
+    v0, v1, v2 = q0 - p0, q1 - p1, q2 - p2
+    rng = math.sqrt(_dot(v0, v1, v2, v0, v1, v2))
+    if rng == 0.0:
+        return 0.0
+    cos_off = _dot(v0, v1, v2, d0, d1, d2) / rng
+    return rng if cos_off >= cos_half else math.inf
+
+
+@njit
+def beam_ranges(
+    p: np.ndarray,
+    up: np.ndarray,
+    D: np.ndarray,
+    cos_half: np.ndarray,
+    centre: np.ndarray,
+    ground_radius: float,
+    cos_max_inc: float,
+    C: np.ndarray,
+    N: np.ndarray,
+    radii: np.ndarray,
+    rng: np.ndarray,
+    target: np.ndarray,
+    cos_nadir: np.ndarray,
+) -> None:
+    """Per beam i (unit direction D[i], ENU, from the antenna at p): the range [m] to the
+    first thing met into rng[i] (+inf none), what it is into target[i] (-1 the ground,
+    k the disk k: centre C[k], unit normal N[k], radius radii[k]; the ground when rng is
+    +inf) and the cosine of its angle from the local downward vertical `up` into
+    cos_nadir[i], as scene.Scene.hits finds them."""
+    c0, c1, c2 = centre[0], centre[1], centre[2]
+    for i in range(D.shape[0]):
+        d = D[i]
+        cos_nadir[i] = -_dot(d[0], d[1], d[2], up[0], up[1], up[2])
+        r = _ray_sphere(p, d, c0, c1, c2, ground_radius)
+        tgt = -1
+        if math.isfinite(r):
+            n0, n1, n2 = p[0] + r * d[0] - c0, p[1] + r * d[1] - c1, p[2] + r * d[2] - c2
+            nn = math.sqrt(_dot(n0, n1, n2, n0, n1, n2))
+            if -_dot(d[0], d[1], d[2], n0, n1, n2) / nn < cos_max_inc:
+                r = math.inf  # grazing: no usable echo from the ground
+        for k in range(C.shape[0]):
+            s = _disk_range(p, d, cos_half[i], C[k], N[k], radii[k])
+            if s < r:
+                r, tgt = s, k
+        rng[i] = r
+        target[i] = tgt
