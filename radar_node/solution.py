@@ -47,6 +47,21 @@ def _weights(sigmas: np.ndarray) -> tuple[np.ndarray, bool]:
     return np.ones_like(sigmas), False
 
 
+_SVD_CACHE: dict[bytes, float] = {}
+
+
+def _smallest_singular_value(D: np.ndarray) -> float:
+    """np.linalg.svd(D)'s smallest singular value, kept per D (the beams' boresights are
+    fixed: the valid subsets of one radar are a handful of matrices)."""
+    key = D.tobytes() + bytes(D.shape)
+    v = _SVD_CACHE.get(key)
+    if v is None:
+        if len(_SVD_CACHE) > 256:  # a bound for the long-lived process of many radars
+            _SVD_CACHE.clear()
+        v = _SVD_CACHE[key] = float(np.linalg.svd(D, compute_uv=False)[-1])
+    return v
+
+
 def solve(beams: list[RadarBeamOut], cos_nadir: np.ndarray, ground_radius: float) -> Solution:
     """Altitude and velocity from the valid beams; `cos_nadir[i]` is the cosine of beam i's
     angle from the local downward vertical when it measured."""
@@ -75,7 +90,7 @@ def solve(beams: list[RadarBeamOut], cos_nadir: np.ndarray, ground_radius: float
         s.problems.append(f"velocity needs 3 valid beams, {len(good)} valid")
         return s
     D = np.array([beams[i].direction for i in good])
-    if np.linalg.svd(D, compute_uv=False)[-1] < MIN_GEOMETRY_SINGULAR_VALUE:
+    if _smallest_singular_value(D) < MIN_GEOMETRY_SINGULAR_VALUE:
         s.problems.append("valid beams do not span three dimensions")
         return s
     y = np.array([beams[i].doppler_velocity for i in good])
