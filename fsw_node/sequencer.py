@@ -46,11 +46,11 @@ altitude, from phase descent_on_chute.
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from edl_core.interp import interp
 from edl_core.names import Ev, FswPhase, Pyro
 
 from .triggers import Trigger, always
@@ -297,22 +297,5 @@ class SoundSpeed:
         self._h, self._a = self.h.tolist(), self.a.tolist()
 
     def __call__(self, h: float) -> float:
-        """np.interp(h, altitude, sound) for one altitude, in its arithmetic (slope times
-        the offset from the lower node, plus its value; from the upper node if that gave
-        NaN), on floats: np.interp's own call costs more than the arithmetic."""
-        xs, ys = self._h, self._a
-        h = float(h)
-        if not h <= xs[-1]:  # above the table, or NaN
-            return ys[-1] if h > xs[-1] else math.nan
-        if h < xs[0]:
-            return ys[0]
-        if h == xs[-1]:
-            return ys[-1]
-        j = bisect_right(xs, h) - 1
-        slope = (ys[j + 1] - ys[j]) / (xs[j + 1] - xs[j])
-        f = slope * (h - xs[j]) + ys[j]
-        if f != f:
-            f = slope * (h - xs[j + 1]) + ys[j + 1]
-            if f != f and ys[j] == ys[j + 1]:
-                f = ys[j]
-        return f
+        """np.interp(h, altitude, sound) (edl_core.interp: the same arithmetic on floats)."""
+        return interp(float(h), self._h, self._a)

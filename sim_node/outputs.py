@@ -67,45 +67,50 @@ def truth_snapshot(
     Q_enu = _quat_mul_rows(q_n2e, Q)
     Q_enu /= np.linalg.norm(Q_enu, axis=1)[:, None]
     agl = np.sqrt(np.einsum("ij,ij->i", R, R)) - env.ground_radius
+    # The contract's dataclasses filled field by field in their order, without the
+    # constructors' calls (BodyTruth's __post_init__ only makes `parts` a tuple).
     bodies = []
+    agl_l = agl.tolist()
+    dbl = diag_b.tolist()
     for i, b in enumerate(train.bodies):
-        db = diag_b[i]
-        bodies.append(
-            BodyTruth(
-                name=b.name,
-                dof=6 if b.rigid else 3,
-                parts=b.parts,
-                cg_station=b.cg.copy(),
-                position=R[i],
-                velocity=V[i],
-                orientation=Q[i],
-                angular_velocity=W[i],
-                position_enu=P_enu[i],
-                velocity_enu=V_enu[i],
-                orientation_enu=Q_enu[i],
-                altitude_agl=float(agl[i]),
-                mass=b.mass,
-                total_aoa=float(db[dyn.DB_ALPHA]),
-                mach=float(db[dyn.DB_MACH]),
-                dynamic_pressure=float(db[dyn.DB_QBAR]),
-                aero_force=db[dyn.DB_FX : dyn.DB_FZ + 1].copy(),
-            )
+        db = dbl[i]
+        bt = object.__new__(BodyTruth)
+        bt.__dict__.update(
+            name=b.name,
+            dof=6 if b.rigid else 3,
+            parts=tuple(b.parts),
+            cg_station=b.cg.copy(),
+            position=R[i],
+            velocity=V[i],
+            orientation=Q[i],
+            angular_velocity=W[i],
+            position_enu=P_enu[i],
+            velocity_enu=V_enu[i],
+            orientation_enu=Q_enu[i],
+            altitude_agl=agl_l[i],
+            mass=b.mass,
+            total_aoa=db[dyn.DB_ALPHA],
+            mach=db[dyn.DB_MACH],
+            dynamic_pressure=db[dyn.DB_QBAR],
+            aero_force=diag_b[i, dyn.DB_FX : dyn.DB_FZ + 1].copy(),
         )
+        bodies.append(bt)
     lines = []
+    dll = diag_l.tolist()
     for i, ln in enumerate(train.lines):
-        T, L = float(diag_l[i, 0]), float(diag_l[i, 1])
-        lines.append(
-            LineTruth(
-                ln.name,
-                ln.body_a,
-                ln.body_b,
-                T,
-                L,
-                ln.unstretched_length,
-                bool(L <= ln.unstretched_length),
-                float(max(diag_l[i, 2], T)),
-            )
+        T, L, peak = dll[i]
+        lt = object.__new__(LineTruth)
+        lt.__dict__.update(
+            name=ln.name,
+            body_a=ln.body_a,
+            body_b=ln.body_b,
+            tension=T,
+            length=L,
+            unstretched_length=ln.unstretched_length,
+            slack=bool(L <= ln.unstretched_length),
+            peak_tension=max(peak, T),
         )
+        lines.append(lt)
     return Truth(
         cycle,
         t,

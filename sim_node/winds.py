@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from edl_core.interp import interp
 from edl_core.params import Opt, Qty, Table, load
 
 # A knot is "on the grid" when (h - h_first) / grid_step is within this of an integer:
@@ -84,8 +85,17 @@ class Winds:
     def at(self, agl: float) -> np.ndarray:
         """Wind (east, north, up = 0) [m/s] at agl [m above ground]; ends held outside."""
         x = min(max((agl - self.h0) / self.dh, 0.0), float(len(self.table) - 1))  # as np.clip
-        i = np.arange(len(self.table))
-        return np.array([np.interp(x, i, self.table[:, 0]), np.interp(x, i, self.table[:, 1]), 0.0])
+        cols = self.__dict__.get("_cols")  # the grid index and the two columns, as floats
+        if cols is None:
+            n = len(self.table)
+            cols = self.__dict__["_cols"] = (
+                np.arange(n, dtype=float).tolist(),
+                self.table[:, 0].tolist(),
+                self.table[:, 1].tolist(),
+            )
+        i, east, north = cols
+        # np.interp(x, i, column) each (edl_core.interp: the same arithmetic on floats)
+        return np.array([interp(x, i, east), interp(x, i, north), 0.0])
 
     @classmethod
     def from_file(cls, path: str | Path) -> Winds:

@@ -69,3 +69,28 @@ def test_probing_moves_nothing():
         b.apply(sb.command_at(b.cycle, b.t, m, h))
         b.advance()
     assert np.array_equal(a.y, b.y) and np.array_equal(a.diag_b, b.diag_b)
+
+
+def test_snapshot_objects_are_their_constructors():
+    """The snapshot fills its BodyTruth and LineTruth objects without the constructors:
+    each equals the object the constructor builds from the same values, fields in order
+    and of the same types."""
+    from edl_core.contract import BodyTruth, LineTruth
+
+    spec = load_scenario("drop")
+    sim = cores.make_sim(spec, 0)
+    for _ in range(30):
+        sim.advance()
+    tr = sim.truth()
+    assert tr.lines and len(tr.bodies) > 1
+    for obj, cls in [(b, BodyTruth) for b in tr.bodies] + [(ln, LineTruth) for ln in tr.lines]:
+        fields = [f.name for f in dataclasses.fields(cls)]
+        assert list(vars(obj)) == fields
+        twin = cls(**{k: getattr(obj, k) for k in fields})
+        for k in fields:
+            a, b = getattr(obj, k), getattr(twin, k)
+            assert type(a) is type(b), (cls.__name__, k)
+            if isinstance(a, np.ndarray):
+                assert a.tolist() == b.tolist()
+            else:
+                assert a == b or (a != a and b != b), (cls.__name__, k)

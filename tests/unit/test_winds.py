@@ -186,3 +186,21 @@ def test_bad_file_raises_naming_file_key_and_reason(tmp_path, mutate, reason):
     with pytest.raises(ParameterError) as e:
         Winds.from_file(p)
     assert str(p) in str(e.value) and reason in str(e.value)
+
+
+@pytest.mark.parametrize("name", ["shear_2km", "tke", "pedlam"])
+def test_wind_at_equals_np_interp_on_the_grid(name):
+    """Winds.at (floats, edl_core.interp) gives np.interp's values on the grid index:
+    random heights, the grid nodes, the ends and beyond them, and NaN."""
+    import math
+
+    w = Winds.from_file(WIND / f"{name}.yaml")
+    i = np.arange(len(w.table))
+    rng = np.random.default_rng(4)
+    top = w.h0 + w.dh * (len(w.table) - 1)
+    hs = list(rng.uniform(w.h0 - 100.0, top + 100.0, 3000)) + list(w.altitudes()) + [top, w.h0]
+    for h in hs:
+        x = min(max((h - w.h0) / w.dh, 0.0), float(len(w.table) - 1))
+        want = [np.interp(x, i, w.table[:, 0]), np.interp(x, i, w.table[:, 1]), 0.0]
+        assert w.at(h).tolist() == want, h
+    assert np.isnan(w.at(math.nan)[:2]).all()
