@@ -9,7 +9,8 @@
   first without recording (a per-cycle breakdown: truth integration, truth snapshot,
   radar, flight software, glue, from a timed copy of the loop; then the plain runner
   twice, the quicker run quoted, both printed: this machine's speed drifts by ~20 %),
-  then with the full bag (recording cost per cycle).
+  then with the full bag (recording cost per cycle), then summary only (`edl run
+  --record summary`: the truth snapshot every cycle into a trace, no bag).
 - bench: the closed-loop `nominal` on the ROS 2 bench (separate processes over DDS,
   lock-step, recorded) and in process (recorded), in the same run.
 - mc: Monte Carlo throughput, cases per hour of dispersed `nominal` cases with 1 and 2
@@ -199,6 +200,9 @@ def run_inprocess_bench(scenario: str = "nominal") -> dict:
     plain = min(plains, key=lambda r: r["wall_time_s"])
     with tempfile.TemporaryDirectory(prefix="edl-bench-") as tmp:
         rec = run_inprocess(spec, 0, Path(tmp) / "bag")
+    from edl_bench.bagdata import TraceSink
+
+    summ = run_inprocess(spec, 0, None, trace=TraceSink(start_at_entry=False))
     n = loop["cycles"]
     return {
         "scenario": scenario,
@@ -212,6 +216,8 @@ def run_inprocess_bench(scenario: str = "nominal") -> dict:
         "recording_us_per_cycle": (rec["wall_time_s"] - plain["wall_time_s"]) / n * 1e6,
         "no_recording_ratio": plain["sim_time_s"] / plain["wall_time_s"],
         "recorded_ratio": rec["sim_time_s"] / rec["wall_time_s"],
+        "summary_wall_s": summ["wall_time_s"],
+        "summary_ratio": summ["sim_time_s"] / summ["wall_time_s"],
     }
 
 
@@ -232,6 +238,10 @@ def main_inprocess() -> int:
     print(
         f"  full bag: {r['recorded_wall_s']:.2f} s wall -> x{r['recorded_ratio']:.0f} real "
         f"time (recording {r['recording_us_per_cycle']:.0f} us per cycle: snapshot, CDR, MCAP)"
+    )
+    print(
+        f"  summary only (edl run --record summary: the truth snapshot every cycle, no bag): "
+        f"{r['summary_wall_s']:.2f} s wall -> x{r['summary_ratio']:.0f} real time"
     )
     print(f"{r['no_recording_ratio']:.1f}")
     return 0

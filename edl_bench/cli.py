@@ -99,6 +99,13 @@ def cmd_run(args: argparse.Namespace) -> int:
                 )
         if args.rate <= 0.0:
             raise UsageError(f"--rate {args.rate:g}: must be positive (sim s per wall s)")
+        if args.record == "summary" and (
+            args.mode != "inprocess" or plan is not None or args.live is not None
+        ):
+            raise UsageError(
+                "--record summary: in process only (--mode inprocess), without a fault plan "
+                "or a live view (both read the bag)"
+            )
     except (ParameterError, DdsError, UsageError, ckpts.CheckpointError) as exc:
         print(f"edl run: {exc}", file=sys.stderr)
         print("edl run: nothing was run or recorded", file=sys.stderr)
@@ -120,12 +127,18 @@ def cmd_run(args: argparse.Namespace) -> int:
 
             live = LiveView(args.live)
             print(f"edl run: Foxglove live view on {live.url}", flush=True)
+        trace = None
+        if args.record == "summary":
+            from edl_bench.bagdata import TraceSink
+
+            trace = TraceSink(start_at_entry=False)  # the whole run, for its figures
         try:
             writer = ckpts.Writer(out, when, sc, args.seed) if when else None
             res = run_inprocess(
                 sc,
                 args.seed,
-                out,
+                out if trace is None else None,
+                trace=trace,
                 plan=plan,
                 live=live,
                 live_wait_s=args.live_wait,
@@ -177,8 +190,11 @@ def cmd_run(args: argparse.Namespace) -> int:
     if res["wall_time_s"] > 0:
         flown = res["sim_time_s"] - res.get("sim_start_s", 0.0)
         extra["sim_to_wall_ratio"] = flown / res["wall_time_s"]
-    data = read_run(out)
-    summary = write_summary(out, out, sc.name, args.mode, args.seed, extra, data=data)
+    bagged = args.record == "all"
+    data = read_run(out) if bagged else trace.data()
+    summary = write_summary(
+        out, out if bagged else None, sc.name, args.mode, args.seed, extra, data=data
+    )
     f = summary["figures"]
     print(
         f"edl run: {sc.name} ({args.mode}) finished: {res['finish_reason']}, "
@@ -194,9 +210,11 @@ def cmd_run(args: argparse.Namespace) -> int:
     if plan is not None:
         summary = add_faults(out, summary, plan, res["finish_reason"])
         code = _print_faults(summary["faults"])
-    print(f"edl run: bag     {out}")
+    print(f"edl run: bag     {out}" if bagged else "edl run: bag     none (--record summary)")
     print(f"edl run: summary {out / 'summary.json'}")
-    if not args.no_report:
+    if not args.no_report and not bagged:
+        print("edl run: report  none (the plots read the bag: --record all)")
+    elif not args.no_report:
         from edl_bench.report import write_report
 
         print(f"edl run: report  {write_report(out, data=data)}")
@@ -352,6 +370,13 @@ def main(argv: list[str] | None = None) -> int:
         help="realtime: a command late for its cycle is counted, logged, or fails the run",
     )
     r.add_argument("--no-report", action="store_true", help="skip the plots and report page")
+    r.add_argument(
+        "--record",
+        choices=("all", "summary"),
+        default="all",
+        help="all: the MCAP bag (the default); summary: in process, summary.json only "
+        "(events, touchdown and the figures, from the cores' outputs: no bag, no report)",
+    )
     r.add_argument(
         "--live",
         type=int,

@@ -129,7 +129,7 @@ def event_rows(data: RunData) -> list[dict]:
 
 def write_summary(
     out_dir: Path,
-    bag_dir: Path,
+    bag_dir: Path | None,
     scenario: str,
     mode: str,
     seed: int,
@@ -146,7 +146,7 @@ def write_summary(
         "seed": seed,
         "events": event_rows(data),
         "figures": figs,
-        "bag": str(bag_dir),
+        "bag": None if bag_dir is None else str(bag_dir),
     }
     (Path(out_dir) / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary
