@@ -7,24 +7,81 @@ import numpy as np
 
 from edl_core.contract import BodyTruth, LineTruth, Truth
 from edl_core.frames import mci_to_fixed
+from edl_core.jit import fma, njit
 from edl_core.rotation import quat_from_dcm
 
 from . import dynamics as dyn
+from .model import DB_PX, DB_SOLVED
 from .train import Environment, Train
 
-_IDENTITY_RATES = np.array([0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0])  # 3-DOF: q = identity, w = 0
+
+@njit
+def _dot_fma(a0, a1, a2, b0, b1, b2):
+    return fma(a2, b2, fma(a1, b1, a0 * b0))
 
 
-def _quat_mul_rows(a: np.ndarray, B: np.ndarray) -> np.ndarray:
-    """a (x) B[i] for every row of B (scalar-last Hamilton products, as quat_mul)."""
-    ax, ay, az, aw = a
-    bx, by, bz, bw = B[:, 0], B[:, 1], B[:, 2], B[:, 3]
-    out = np.empty((len(B), 4))
-    out[:, 0] = aw * bx + bw * ax + ay * bz - az * by
-    out[:, 1] = aw * by + bw * ay + az * bx - ax * bz
-    out[:, 2] = aw * bz + bw * az + ax * by - ay * bx
-    out[:, 3] = aw * bw - ax * bx - ay * by - az * bz
-    return out
+@njit
+def _enu_rows(
+    y: np.ndarray,
+    b_off: np.ndarray,
+    rigid: np.ndarray,
+    diag_b: np.ndarray,
+    M: np.ndarray,
+    qn: np.ndarray,
+    om: float,
+    origin: np.ndarray,
+    ground_radius: float,
+    rows: np.ndarray,
+    enu: np.ndarray,
+) -> None:
+    """Every body's MCI state into rows (r, v, q, w; a 3-DOF body: identity attitude, no
+    rate; the massless junction: its solved point) and its site-ENU state into enu
+    (position, ground-relative velocity, attitude quaternion, height above the ground
+    sphere). M: MCI -> ENU components at t; qn: its quaternion.
+
+    The arithmetic of the numpy form it replaces, element by element: the matrix
+    products as numpy's BLAS forms them for (nb, 3) @ (3, 3) (fused multiply-adds left
+    to right; for one row, numpy's matrix-vector form: the middle term last), the
+    quaternion norms summed left to right, |r|^2 as np.einsum sums it ((x^2 + z^2) + y^2).
+    tests/unit/test_probe.py holds it equal to that form."""
+    nb = rows.shape[0]
+    for i in range(nb):
+        o = b_off[i]
+        for k in range(6):
+            rows[i, k] = y[o + k]
+        if rigid[i]:
+            for k in range(7):
+                rows[i, 6 + k] = y[o + 6 + k]
+        else:
+            for k in range(7):
+                rows[i, 6 + k] = 1.0 if k == 3 else 0.0
+        if diag_b[i, DB_SOLVED] == 1.0:  # the massless junction: its solved point
+            for k in range(6):
+                rows[i, k] = diag_b[i, DB_PX + k]
+    for i in range(nb):
+        r0, r1, r2 = rows[i, 0], rows[i, 1], rows[i, 2]
+        v0 = rows[i, 3] + om * r1  # v - (0, 0, omega) x r
+        v1 = rows[i, 4] - om * r0
+        v2 = rows[i, 5]
+        for j in range(3):
+            m0, m1, m2 = M[j, 0], M[j, 1], M[j, 2]
+            if nb == 1:
+                p = fma(r2, m2, fma(r0, m0, r1 * m1))
+                w = fma(v2, m2, fma(v0, m0, v1 * m1))
+            else:
+                p = _dot_fma(r0, r1, r2, m0, m1, m2)
+                w = _dot_fma(v0, v1, v2, m0, m1, m2)
+            enu[i, j] = p - origin[j]
+            enu[i, 3 + j] = w
+        ax, ay, az, aw = qn[0], qn[1], qn[2], qn[3]
+        bx, by, bz, bw = rows[i, 6], rows[i, 7], rows[i, 8], rows[i, 9]
+        q0 = aw * bx + bw * ax + ay * bz - az * by
+        q1 = aw * by + bw * ay + az * bx - ax * bz
+        q2 = aw * bz + bw * az + ax * by - ay * bx
+        q3 = aw * bw - ax * bx - ay * by - az * bz
+        n = np.sqrt(((q0 * q0 + q1 * q1) + q2 * q2) + q3 * q3)
+        enu[i, 6], enu[i, 7], enu[i, 8], enu[i, 9] = q0 / n, q1 / n, q2 / n, q3 / n
+        enu[i, 10] = np.sqrt((r0 * r0 + r2 * r2) + r1 * r1) - ground_radius
 
 
 def truth_snapshot(
@@ -48,25 +105,14 @@ def truth_snapshot(
     q_n2e = quat_from_dcm(M)
     nb = len(train.bodies)
     rows = np.empty((nb, 13))
-    for i, b in enumerate(train.bodies):
-        o = int(model.b_off[i])
-        rows[i, 0:6] = y[o : o + 6]
-        if b.rigid:
-            rows[i, 6:13] = y[o + 6 : o + 13]
-        else:
-            rows[i, 6:13] = _IDENTITY_RATES
-        if diag_b[i, dyn.DB_SOLVED] == 1.0:  # the massless junction: its solved point
-            rows[i, 0:6] = diag_b[i, dyn.DB_PX : dyn.DB_PX + 6]
+    enu = np.empty((nb, 11))  # P_enu, V_enu, Q_enu, agl
+    rigid = np.array([b.rigid for b in train.bodies], dtype=np.bool_)
+    _enu_rows(
+        y, model.b_off, rigid, diag_b, M, q_n2e, pl.rotation_rate, env.origin_enu,
+        env.ground_radius, rows, enu,
+    )  # fmt: skip
     R, V, Q, W = rows[:, 0:3], rows[:, 3:6], rows[:, 6:10], rows[:, 10:13]
-    om = pl.rotation_rate
-    Vrel = V.copy()
-    Vrel[:, 0] += om * R[:, 1]  # v - (0, 0, omega) x r
-    Vrel[:, 1] -= om * R[:, 0]
-    P_enu = R @ M.T - env.origin_enu
-    V_enu = Vrel @ M.T
-    Q_enu = _quat_mul_rows(q_n2e, Q)
-    Q_enu /= np.linalg.norm(Q_enu, axis=1)[:, None]
-    agl = np.sqrt(np.einsum("ij,ij->i", R, R)) - env.ground_radius
+    P_enu, V_enu, Q_enu, agl = enu[:, 0:3], enu[:, 3:6], enu[:, 6:10], enu[:, 10]
     # The contract's dataclasses filled field by field in their order, without the
     # constructors' calls (BodyTruth's __post_init__ only makes `parts` a tuple).
     bodies = []

@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 import pytest
+from _fma_premise import bitwise
 
 from edl_bench import cores
 from edl_bench.scenario import load_scenario
@@ -94,3 +95,62 @@ def test_snapshot_objects_are_their_constructors():
                 assert a.tolist() == b.tolist()
             else:
                 assert a == b or (a != a and b != b), (cls.__name__, k)
+
+
+def _numpy_enu(sim):
+    """The snapshot's ENU arrays as the numpy form computed them (before the kernel)."""
+    from edl_core.frames import mci_to_fixed
+    from edl_core.rotation import quat_from_dcm
+    from sim_node import dynamics as dyn
+
+    env, y, diag_b = sim.env, sim.y, sim.diag_b
+    M = env.enu_axes @ mci_to_fixed(env.planet, sim.t)
+    a = quat_from_dcm(M)
+    rows = np.empty((len(sim.train.bodies), 13))
+    for i, b in enumerate(sim.train.bodies):
+        o = int(sim.model.b_off[i])
+        rows[i, 0:6] = y[o : o + 6]
+        rows[i, 6:13] = y[o + 6 : o + 13] if b.rigid else [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]
+        if diag_b[i, dyn.DB_SOLVED] == 1.0:
+            rows[i, 0:6] = diag_b[i, dyn.DB_PX : dyn.DB_PX + 6]
+    R, V, Q = rows[:, 0:3], rows[:, 3:6], rows[:, 6:10]
+    om = env.planet.rotation_rate
+    Vrel = V.copy()
+    Vrel[:, 0] += om * R[:, 1]
+    Vrel[:, 1] -= om * R[:, 0]
+    ax, ay, az, aw = a
+    bx, by, bz, bw = Q[:, 0], Q[:, 1], Q[:, 2], Q[:, 3]
+    Qe = np.empty((len(Q), 4))
+    Qe[:, 0] = aw * bx + bw * ax + ay * bz - az * by
+    Qe[:, 1] = aw * by + bw * ay + az * bx - ax * bz
+    Qe[:, 2] = aw * bz + bw * az + ax * by - ay * bx
+    Qe[:, 3] = aw * bw - ax * bx - ay * by - az * bz
+    Qe /= np.linalg.norm(Qe, axis=1)[:, None]
+    agl = np.sqrt(np.einsum("ij,ij->i", R, R)) - env.ground_radius
+    return R @ M.T - env.origin_enu, Vrel @ M.T, Qe, agl
+
+
+@bitwise
+def test_snapshot_enu_state_equals_the_numpy_form():
+    """The compiled ENU state of every body (position, ground-relative velocity, attitude,
+    height) equals the numpy form to the last bit, through the capsule alone (one body:
+    numpy's matrix-vector path) and the train (2-5 bodies: its matrix-matrix path),
+    including the massless junction's solved point."""
+    spec = load_scenario("scripted")
+    sim = cores.make_sim(spec, 0)
+    script = cores.make_commander(spec, sim)
+    sizes = set()
+    while not sim.finished:
+        if sim.cycle % 11 == 0:
+            tr = sim.truth()  # leaves diag_b at this state
+            P, V, Q, agl = _numpy_enu(sim)
+            for i, b in enumerate(tr.bodies):
+                assert b.position_enu.tolist() == P[i].tolist(), (sim.cycle, i)
+                assert b.velocity_enu.tolist() == V[i].tolist(), (sim.cycle, i)
+                assert b.orientation_enu.tolist() == Q[i].tolist(), (sim.cycle, i)
+                assert b.altitude_agl == agl[i], (sim.cycle, i)
+            sizes.add(len(tr.bodies))
+        mach, agl_ = sim.probe()
+        sim.apply(script.command_at(sim.cycle, sim.t, mach, agl_))
+        sim.advance()
+    assert {1, 4, 5}.issubset(sizes)
