@@ -3,7 +3,9 @@
 A checkpoint is a directory::
 
     checkpoint.json   what it is: format, scenario, seed, cycle, time, the event it was
-                      taken after, the code revision, each part's SHA-256, the rig's state
+                      taken after, the code revision, each part's SHA-256 and its code's
+                      fingerprint (code_fingerprint: a part of other code is refused),
+                      the rig's state
     sim.pkl           the truth core (sim_node.core.TruthSim)
     radar.pkl         the radar core (radar_node.core.Radar)
     fsw.pkl           the flight software (fsw_node.core.FlightSoftware), or
@@ -53,6 +55,26 @@ PARTS = {
     "spec": ("edl_bench.scenario.RunSpec", ("edl_bench", "sim_node", "radar_node", "fsw_node")),
 }
 WARM_MAGIC = b"edl-bench warm-restart record\n"
+_ROOT = Path(__file__).resolve().parent.parent
+_FINGERPRINTS: dict[str, str] = {}
+
+
+def code_fingerprint(role: str) -> str:
+    """The SHA-256 (16 hex digits) of the source files of the packages a part's pickle may
+    name (its node's and edl_core's): a core pickled by other code need not load into this
+    code's classes (a field added or renamed fails later, far from its cause), so a
+    checkpoint records it per part and a part of other code is refused by name."""
+    fp = _FINGERPRINTS.get(role)
+    if fp is None:
+        h = hashlib.sha256()
+        for pkg in sorted({"edl_core", *PARTS[role][1]}):
+            for f in sorted((_ROOT / pkg).glob("*.py")):
+                h.update(f"{pkg}/{f.name}\n".encode())
+                h.update(f.read_bytes())
+        fp = _FINGERPRINTS[role] = h.hexdigest()[:16]
+    return fp
+
+
 FLOOR = ("edl_core", "numpy", "builtins", "copyreg", "collections", "_codecs", "pathlib")
 
 
@@ -77,7 +99,12 @@ def write(directory: Path, parts: dict[str, Any], meta: dict[str, Any]) -> Path:
         blob = pickle.dumps(obj, protocol=5)
         (directory / f"{role}.pkl").write_bytes(blob)
         digests[role] = hashlib.sha256(blob).hexdigest()
-    man = {"format": FORMAT, **meta, "parts": digests}
+    man = {
+        "format": FORMAT,
+        **meta,
+        "parts": digests,
+        "code": {role: code_fingerprint(role) for role in parts},
+    }
     (directory / MANIFEST).write_text(json.dumps(man, indent=1, sort_keys=True) + "\n")
     return directory
 
@@ -130,6 +157,19 @@ def read_part(directory: Path, role: str) -> tuple[Any, dict[str, Any]]:
         blob = path.read_bytes()
     except OSError as exc:
         raise CheckpointError(f"checkpoint {path}: unreadable ({exc})") from None
+    code = man.get("code", {}).get(role)
+    if code != code_fingerprint(role):
+        rev = man.get("git", "unknown")
+        was = (
+            f"by other code (its {role} source {code}, revision {rev})"
+            if code
+            else f"before checkpoints recorded their code (revision {rev})"
+        )
+        raise CheckpointError(
+            f"checkpoint {path}: written {was}; this checkout's {role} source is "
+            f"{code_fingerprint(role)}: a core pickled by other code need not load into this "
+            "code's classes; take the checkpoint again with this code"
+        )
     return _load(blob, role, path, man["parts"][role], "the manifest's"), man
 
 

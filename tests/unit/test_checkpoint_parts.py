@@ -68,6 +68,31 @@ def test_manifest_format_and_missing_parts_are_named(tmp_path):
         ck.read_part(d, "radar")
 
 
+def test_a_part_written_by_other_code_is_refused_naming_its_revision(tmp_path):
+    """Each part records its code's fingerprint (edl_core.checkpoint.code_fingerprint);
+    a part of other code, or of a checkpoint from before fingerprints, is refused with
+    the revision that wrote it, before its pickle is loaded."""
+    import json
+
+    from radar_node.core import Radar
+
+    meta = {"scenario": "x", "seed": 0, "cycle": 0, "t": 0.0, "git": "abc1234"}
+    d = ck.write(tmp_path / "c", {"radar": Radar.__new__(Radar)}, meta)
+    man = json.loads((d / ck.MANIFEST).read_text())
+    assert man["code"] == {"radar": ck.code_fingerprint("radar")}
+    ck.read_part(d, "radar")  # this code's: loads
+    man["code"]["radar"] = "0123456789abcdef"
+    (d / ck.MANIFEST).write_text(json.dumps(man))
+    with pytest.raises(ck.CheckpointError, match=r"by other code .*0123456789abcdef.*abc1234"):
+        ck.read_part(d, "radar")
+    del man["code"]
+    (d / ck.MANIFEST).write_text(json.dumps(man))
+    with pytest.raises(ck.CheckpointError, match=r"before checkpoints recorded .*abc1234"):
+        ck.read_part(d, "radar")
+    # the fingerprint follows the part's own packages: radar's is not the fsw's
+    assert ck.code_fingerprint("radar") != ck.code_fingerprint("fsw")
+
+
 def _fsw():
     from fsw_node.core import FlightSoftware as Real
 
