@@ -93,7 +93,12 @@ class ScriptedCommander:
             return 0.0 < mach < a.mach_below
         if a.agl_below is not None:
             return agl < a.agl_below
-        prev = next(x for x in self.actions if x.name == a.after)
+        by_name = self.__dict__.get("_by_name")
+        if by_name is None:  # the first action of each name, as a search from the front
+            by_name = self.__dict__["_by_name"] = {}
+            for x in self.actions:
+                by_name.setdefault(x.name, x)
+        prev = by_name[a.after]
         return prev.fired_at is not None and t >= prev.fired_at + a.delay - 1e-9
 
     def command(self, truth: Truth) -> Command:
