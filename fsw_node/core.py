@@ -125,6 +125,16 @@ def load_control(path: Path):
     return control.EntryAttitudeControl(p), control.DescentControl(p)
 
 
+_NO_UPDATE = dict(RadarUpdate().__dict__)
+
+
+def _no_update() -> RadarUpdate:
+    """RadarUpdate() (nothing done) without the constructor's call."""
+    u = object.__new__(RadarUpdate)
+    u.__dict__.update(_NO_UPDATE)
+    return u
+
+
 class FlightSoftware:
     def __init__(self, params: FswParams | EdlConfig, control=None):
         """`control`: (entry, descent) controllers; loaded from the parameter file's
@@ -347,16 +357,12 @@ class FlightSoftware:
         sensed = math.nan
         if imu_ok is not None:
             self.last_imu_cycle = imu_ok.cycle
-            self.nav.propagate(
-                np.asarray(imu_ok.delta_angle, float),
-                np.asarray(imu_ok.delta_v, float),
-                imu_ok.t,
-                imu_ok.dt,
-            )
+            dv = np.asarray(imu_ok.delta_v, float)
+            self.nav.propagate(np.asarray(imu_ok.delta_angle, float), dv, imu_ok.t, imu_ok.dt)
             if imu_ok.dt > 0.0:
-                sensed = norm(np.asarray(imu_ok.delta_v, float)) / imu_ok.dt
+                sensed = norm(dv) / imu_ok.dt
         self.nav.propagate(None, None, t, 0.0)  # dead-reckons only if behind t
-        self.radar_update = RadarUpdate()
+        self.radar_update = _no_update()
         if radar_ok is not None and radar_ok.powered and self.radar_power:
             self.radar_update = self.nav.update_radar(radar_ok)
         faults += self._radar_faults(radar_ok)
@@ -376,22 +382,21 @@ class FlightSoftware:
                     "touchdown gate: ignored",
                 )
             )
-        return (
-            faults,
-            radar_ok,
-            SeqInputs(
-                t=t,
-                sensed_accel=sensed,
-                nav_valid=True,
-                altitude=h,
-                mach=speed / a,
-                speed=speed,
-                speed_of_sound=a,
-                radar_altitude=radar_ok.altitude if upd.altitude_accepted else math.nan,
-                radar_accepted=upd.altitude_accepted,
-                legs=legs,
-            ),
+        # SeqInputs(t=t, ...) without the constructor's call, every field in its order
+        seq_in = object.__new__(SeqInputs)
+        seq_in.__dict__.update(
+            t=t,
+            sensed_accel=sensed,
+            nav_valid=True,
+            altitude=h,
+            mach=speed / a,
+            speed=speed,
+            speed_of_sound=a,
+            radar_altitude=radar_ok.altitude if upd.altitude_accepted else math.nan,
+            radar_accepted=upd.altitude_accepted,
+            legs=legs,
         )
+        return faults, radar_ok, seq_in
 
     def _radar_faults(self, r: RadarOut | None) -> list:
         upd = self.radar_update

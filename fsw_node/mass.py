@@ -26,4 +26,4 @@ class MassEstimate:
     def burn(self, duties: list[float], dt: float) -> None:
         if len(duties) == 0:  # no engine commanded (mass - 0.0 would leave it as it is)
             return
-        self.mass -= float(np.sum(duties)) * self.flow_per_duty * dt
+        self.mass -= float(np.sum(duties)) * self.flow_per_duty * dt  # numpy's pairwise sum

@@ -90,3 +90,22 @@ def test_imu_check_float64_path_equals_the_general_one(dv, dth):
     b, fb = check_imu(as_lists, *args)
     assert fa == fb
     assert (a is None) == (b is None)
+
+
+def test_cycle_inputs_and_radar_update_are_their_constructors(fsw):
+    """The sequencer's inputs and the no-radar update the core builds without the
+    constructors carry exactly their dataclasses' fields, in order; each update is a
+    fresh object."""
+    from fsw_node.core import _no_update
+    from fsw_node.navigation import RadarUpdate
+    from fsw_node.sequencer import SeqInputs
+
+    a, b = _no_update(), _no_update()
+    assert vars(a) == vars(RadarUpdate()) and a is not b
+    a.detail += "x"
+    assert b.detail == ""
+    sim = cores.make_sim(load_scenario("nominal"), 0)
+    radar = cores.make_radar(load_scenario("nominal"), 0)
+    fsw.step(sim.imu(), radar.off(sim.cycle, sim.t), sim.discrete())
+    inp = fsw.seq.inp
+    assert list(vars(inp)) == [f.name for f in dataclasses.fields(SeqInputs)]
