@@ -29,10 +29,12 @@ QUAT_NORM_TOL = 1e-6
 
 def bad_body(b: BodyTruth) -> str:
     """Why a body's truth state is unusable, or "" if it is fine."""
-    vals = np.concatenate(
-        [b.position_enu, b.velocity_enu, b.orientation_enu, b.angular_velocity, b.cg_station]
-    )
-    if not np.all(np.isfinite(vals)):
+    arrs = (b.position_enu, b.velocity_enu, b.orientation_enu, b.angular_velocity, b.cg_station)
+    if all(type(a) is np.ndarray and a.dtype == np.float64 and a.ndim == 1 for a in arrs):
+        finite = all(math.isfinite(x) for a in arrs for x in a.tolist())
+    else:
+        finite = bool(np.all(np.isfinite(np.concatenate(arrs))))
+    if not finite:
         return f"truth state of '{b.name}' has a non-finite value"
     qn = float(norm(b.orientation_enu))
     if abs(qn - 1.0) > QUAT_NORM_TOL:
