@@ -15,6 +15,9 @@ on-times are the same to the last bit (tests/unit/test_entry_kernel.py):
   same bytes as with numpy's (on such a CPU); a dispersed case may differ where an error
   one bit away sits exactly on a deadband edge.
 
+Divisions follow numpy's error model (a zero norm gives NaN or inf, as the array code
+did, not an exception).
+
 Arrays (all float64 unless said):
 - `par`: the control parameters, indices P_* below;
 - `st`: the carried state: ST_HOLD (an inertial hold attitude is set), ST_ATM (drag has
@@ -53,7 +56,7 @@ def _dot3(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float) -> f
     return fma(a2, b2, fma(a1, b1, a0 * b0))
 
 
-@njit
+@njit(error_model="numpy")
 def body_dcm_into(q: np.ndarray, R: np.ndarray) -> None:
     """control_model.body_dcm: the renormalised quaternion's rotation, body -> MCI."""
     n = math.sqrt(fma(q[3], q[3], fma(q[2], q[2], fma(q[1], q[1], q[0] * q[0]))))
@@ -69,7 +72,7 @@ def body_dcm_into(q: np.ndarray, R: np.ndarray) -> None:
     R[2, 2] = 1.0 - 2.0 * (x * x + y * y)
 
 
-@njit
+@njit(error_model="numpy")
 def _rotation_vector_of_rt_h(R: np.ndarray, H: np.ndarray, out: np.ndarray) -> None:
     """edl_core.rotation.rotation_vector(R.T @ H) into out."""
     M = np.empty((3, 3))
@@ -104,7 +107,7 @@ def _rotation_vector_of_rt_h(R: np.ndarray, H: np.ndarray, out: np.ndarray) -> N
     out[0], out[1], out[2] = v0 / s * ang, v1 / s * ang, v2 / s * ang
 
 
-@njit
+@njit(error_model="numpy")
 def _pointing_error_of_rt_v(R: np.ndarray, v0: float, v1: float, v2: float, out: np.ndarray):
     """control_model.pointing_error(R.T @ v) into out."""
     x0 = _dot3(R[0, 0], R[1, 0], R[2, 0], v0, v1, v2)
@@ -122,7 +125,7 @@ def _pointing_error_of_rt_v(R: np.ndarray, v0: float, v1: float, v2: float, out:
     out[0], out[1], out[2] = 0.0 / s * ang, a1 / s * ang, a2 / s * ang
 
 
-@njit
+@njit(error_model="numpy")
 def attitude_error_into(
     q: np.ndarray,
     v: np.ndarray,
@@ -163,7 +166,7 @@ def axis_rate_change(theta: float, w: float, att_db: float, rate_db: float, drif
     return 0.0
 
 
-@njit
+@njit(error_model="numpy")
 def entry_cycle(
     q: np.ndarray,
     v: np.ndarray,

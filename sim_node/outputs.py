@@ -20,7 +20,7 @@ def _dot_fma(a0, a1, a2, b0, b1, b2):
     return fma(a2, b2, fma(a1, b1, a0 * b0))
 
 
-@njit
+@njit(error_model="numpy")  # a diverged state divides by zero as numpy does: NaN, no raise
 def _enu_rows(
     y: np.ndarray,
     b_off: np.ndarray,
