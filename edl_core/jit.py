@@ -82,3 +82,10 @@ else:
     def fma(a: float, b: float, c: float) -> float:
         """a * b + c with one rounding (llvm.fma)."""
         return _llvm_fma(float(a), float(b), float(c))
+
+
+@njit
+def dot3(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float) -> float:
+    """numpy's dot product of two 3-vectors as OpenBLAS forms it: fused multiply-adds, left
+    to right (the premise tests/unit/_fma_premise.py checks)."""
+    return fma(a2, b2, fma(a1, b1, a0 * b0))

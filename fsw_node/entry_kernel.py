@@ -34,7 +34,7 @@ import math
 
 import numpy as np
 
-from edl_core.jit import fma, njit
+from edl_core.jit import dot3, fma, njit
 
 P_DB_VAC, P_RATE_DB_VAC, P_DB_ATM, P_RATE_DB_ATM = 0, 1, 2, 3
 P_DRIFT, P_DRAG, P_MIN_ON = 4, 5, 6
@@ -49,11 +49,6 @@ N_ST = 5
 _SMALL_SINE = 1e-12
 _SMALL_ANGLE = 1e-6
 _TINY_DIAG = 1e-30
-
-
-@njit
-def _dot3(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float) -> float:
-    return fma(a2, b2, fma(a1, b1, a0 * b0))
 
 
 @njit(error_model="numpy")
@@ -78,7 +73,7 @@ def _rotation_vector_of_rt_h(R: np.ndarray, H: np.ndarray, out: np.ndarray) -> N
     M = np.empty((3, 3))
     for i in range(3):
         for j in range(3):
-            M[i, j] = _dot3(R[0, i], R[1, i], R[2, i], H[0, j], H[1, j], H[2, j])
+            M[i, j] = dot3(R[0, i], R[1, i], R[2, i], H[0, j], H[1, j], H[2, j])
     c = 0.5 * ((M[0, 0] + M[1, 1]) + M[2, 2] - 1.0)
     if c > 1.0:  # np.clip's order: a NaN passes through
         c = 1.0
@@ -86,7 +81,7 @@ def _rotation_vector_of_rt_h(R: np.ndarray, H: np.ndarray, out: np.ndarray) -> N
         c = -1.0
     ang = math.acos(c)
     v0, v1, v2 = M[2, 1] - M[1, 2], M[0, 2] - M[2, 0], M[1, 0] - M[0, 1]
-    s = math.sqrt(_dot3(v0, v1, v2, v0, v1, v2))
+    s = math.sqrt(dot3(v0, v1, v2, v0, v1, v2))
     if s < _SMALL_SINE:
         if ang < _SMALL_ANGLE:
             out[0], out[1], out[2] = 0.5 * v0, 0.5 * v1, 0.5 * v2
@@ -101,7 +96,7 @@ def _rotation_vector_of_rt_h(R: np.ndarray, H: np.ndarray, out: np.ndarray) -> N
         a0 = 0.5 * (M[0, k] + (1.0 if k == 0 else 0.0)) / sq
         a1 = 0.5 * (M[1, k] + (1.0 if k == 1 else 0.0)) / sq
         a2 = 0.5 * (M[2, k] + (1.0 if k == 2 else 0.0)) / sq
-        na = math.sqrt(_dot3(a0, a1, a2, a0, a1, a2))
+        na = math.sqrt(dot3(a0, a1, a2, a0, a1, a2))
         out[0], out[1], out[2] = a0 / na * ang, a1 / na * ang, a2 / na * ang
         return
     out[0], out[1], out[2] = v0 / s * ang, v1 / s * ang, v2 / s * ang
@@ -110,13 +105,13 @@ def _rotation_vector_of_rt_h(R: np.ndarray, H: np.ndarray, out: np.ndarray) -> N
 @njit(error_model="numpy")
 def _pointing_error_of_rt_v(R: np.ndarray, v0: float, v1: float, v2: float, out: np.ndarray):
     """control_model.pointing_error(R.T @ v) into out."""
-    x0 = _dot3(R[0, 0], R[1, 0], R[2, 0], v0, v1, v2)
-    x1 = _dot3(R[0, 1], R[1, 1], R[2, 1], v0, v1, v2)
-    x2 = _dot3(R[0, 2], R[1, 2], R[2, 2], v0, v1, v2)
-    n = math.sqrt(_dot3(x0, x1, x2, x0, x1, x2))
+    x0 = dot3(R[0, 0], R[1, 0], R[2, 0], v0, v1, v2)
+    x1 = dot3(R[0, 1], R[1, 1], R[2, 1], v0, v1, v2)
+    x2 = dot3(R[0, 2], R[1, 2], R[2, 2], v0, v1, v2)
+    n = math.sqrt(dot3(x0, x1, x2, x0, x1, x2))
     d0, d1, d2 = x0 / n, x1 / n, x2 / n
     a1, a2 = -d2, d1  # e_x cross d
-    s = math.sqrt(_dot3(0.0, a1, a2, 0.0, a1, a2))
+    s = math.sqrt(dot3(0.0, a1, a2, 0.0, a1, a2))
     ang = math.atan2(s, d0)
     if s < _SMALL_SINE:
         out[0], out[2] = 0.0, 0.0
@@ -191,7 +186,7 @@ def entry_cycle(
     if st[ST_HOLD] == 0.0:
         body_dcm_into(q, R_hold)
         st[ST_HOLD] = 1.0
-    if st[ST_ATM] == 0.0 and math.sqrt(_dot3(f[0], f[1], f[2], f[0], f[1], f[2])) > par[P_DRAG]:
+    if st[ST_ATM] == 0.0 and math.sqrt(dot3(f[0], f[1], f[2], f[0], f[1], f[2])) > par[P_DRAG]:
         st[ST_ATM] = 1.0
     in_atm = st[ST_ATM] != 0.0
     attitude_error_into(q, v, r, omega, in_atm, R_hold, R, theta)

@@ -15,22 +15,17 @@ import math
 
 import numpy as np
 
-from edl_core.jit import fma, njit
+from edl_core.jit import dot3, njit
 
 from .geometry import _PARALLEL_COS
-
-
-@njit
-def _dot(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float) -> float:
-    return fma(a2, b2, fma(a1, b1, a0 * b0))
 
 
 @njit
 def _ray_sphere(p, d, c0, c1, c2, radius) -> float:
     """geometry.ray_sphere."""
     m0, m1, m2 = p[0] - c0, p[1] - c1, p[2] - c2
-    b = _dot(m0, m1, m2, d[0], d[1], d[2])
-    c = _dot(m0, m1, m2, m0, m1, m2) - radius * radius
+    b = dot3(m0, m1, m2, d[0], d[1], d[2])
+    c = dot3(m0, m1, m2, m0, m1, m2) - radius * radius
     if c <= 0.0:
         return 0.0
     disc = b * b - c
@@ -47,36 +42,36 @@ def _disk_range(p, d, cos_half, cen, nor, radius) -> float:
     c0, c1, c2 = cen[0], cen[1], cen[2]
     n0, n1, n2 = nor[0], nor[1], nor[2]
     # ray_disk
-    den = _dot(d0, d1, d2, n0, n1, n2)
+    den = dot3(d0, d1, d2, n0, n1, n2)
     s = math.inf
     if not abs(den) < _PARALLEL_COS:
-        s = _dot(c0 - p0, c1 - p1, c2 - p2, n0, n1, n2) / den
+        s = dot3(c0 - p0, c1 - p1, c2 - p2, n0, n1, n2) / den
         if s < 0.0:
             s = math.inf
         else:
             e0, e1, e2 = p0 + s * d0 - c0, p1 + s * d1 - c1, p2 + s * d2 - c2
-            if not math.sqrt(_dot(e0, e1, e2, e0, e1, e2)) <= radius:
+            if not math.sqrt(dot3(e0, e1, e2, e0, e1, e2)) <= radius:
                 s = math.inf
     if math.isfinite(s):
         return s
     # disk_point_nearest_beam
-    s = _dot(c0 - p0, c1 - p1, c2 - p2, d0, d1, d2)
+    s = dot3(c0 - p0, c1 - p1, c2 - p2, d0, d1, d2)
     if not s > 0.0:  # Python's max(0.0, s)
         s = 0.0
     h0, h1, h2 = p0 + s * d0, p1 + s * d1, p2 + s * d2
-    k = _dot(h0 - c0, h1 - c1, h2 - c2, n0, n1, n2)
+    k = dot3(h0 - c0, h1 - c1, h2 - c2, n0, n1, n2)
     h0, h1, h2 = h0 - k * n0, h1 - k * n1, h2 - k * n2
     o0, o1, o2 = h0 - c0, h1 - c1, h2 - c2
-    n = math.sqrt(_dot(o0, o1, o2, o0, o1, o2))
+    n = math.sqrt(dot3(o0, o1, o2, o0, o1, o2))
     if n > radius:
         f = radius / n
         o0, o1, o2 = o0 * f, o1 * f, o2 * f
     q0, q1, q2 = c0 + o0, c1 + o1, c2 + o2
     v0, v1, v2 = q0 - p0, q1 - p1, q2 - p2
-    rng = math.sqrt(_dot(v0, v1, v2, v0, v1, v2))
+    rng = math.sqrt(dot3(v0, v1, v2, v0, v1, v2))
     if rng == 0.0:
         return 0.0
-    cos_off = _dot(v0, v1, v2, d0, d1, d2) / rng
+    cos_off = dot3(v0, v1, v2, d0, d1, d2) / rng
     return rng if cos_off >= cos_half else math.inf
 
 
@@ -104,13 +99,13 @@ def beam_ranges(
     c0, c1, c2 = centre[0], centre[1], centre[2]
     for i in range(D.shape[0]):
         d = D[i]
-        cos_nadir[i] = -_dot(d[0], d[1], d[2], up[0], up[1], up[2])
+        cos_nadir[i] = -dot3(d[0], d[1], d[2], up[0], up[1], up[2])
         r = _ray_sphere(p, d, c0, c1, c2, ground_radius)
         tgt = -1
         if math.isfinite(r):
             n0, n1, n2 = p[0] + r * d[0] - c0, p[1] + r * d[1] - c1, p[2] + r * d[2] - c2
-            nn = math.sqrt(_dot(n0, n1, n2, n0, n1, n2))
-            if -_dot(d[0], d[1], d[2], n0, n1, n2) / nn < cos_max_inc:
+            nn = math.sqrt(dot3(n0, n1, n2, n0, n1, n2))
+            if -dot3(d[0], d[1], d[2], n0, n1, n2) / nn < cos_max_inc:
                 r = math.inf  # grazing: no usable echo from the ground
         for k in range(C.shape[0]):
             s = _disk_range(p, d, cos_half[i], C[k], N[k], radii[k])

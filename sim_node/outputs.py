@@ -7,17 +7,12 @@ import numpy as np
 
 from edl_core.contract import BodyTruth, LineTruth, Truth
 from edl_core.frames import mci_to_fixed
-from edl_core.jit import fma, njit
+from edl_core.jit import dot3, fma, njit
 from edl_core.rotation import quat_from_dcm
 
 from . import dynamics as dyn
 from .model import DB_PX, DB_SOLVED
 from .train import Environment, Train
-
-
-@njit
-def _dot_fma(a0, a1, a2, b0, b1, b2):
-    return fma(a2, b2, fma(a1, b1, a0 * b0))
 
 
 @njit(error_model="numpy")  # a diverged state divides by zero as numpy does: NaN, no raise
@@ -69,8 +64,8 @@ def _enu_rows(
                 p = fma(r2, m2, fma(r0, m0, r1 * m1))
                 w = fma(v2, m2, fma(v0, m0, v1 * m1))
             else:
-                p = _dot_fma(r0, r1, r2, m0, m1, m2)
-                w = _dot_fma(v0, v1, v2, m0, m1, m2)
+                p = dot3(r0, r1, r2, m0, m1, m2)
+                w = dot3(v0, v1, v2, m0, m1, m2)
             enu[i, j] = p - origin[j]
             enu[i, 3 + j] = w
         ax, ay, az, aw = qn[0], qn[1], qn[2], qn[3]
