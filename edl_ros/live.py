@@ -37,6 +37,11 @@ _KEEP = 200
 # [s] a margin: a subscription is taken to be in force this long after the server announced
 # it, and a client's burst of subscriptions to be over after this long without a new one
 _SETTLE = 0.4
+# [s] a client that subscribes to some channels only (the Foxglove app: those its panels
+# show) is taken to be done after this long without a new subscription; one that takes
+# every channel is done once they are all in force (a client starved on a loaded machine
+# can pause longer than _SETTLE between two subscriptions: the live test lost a topic so)
+_PARTIAL_QUIET = 2.0
 # [s] at close, with a client connected: the server's send queues drain this long before it
 # stops (the last messages of a run, sim/touchdown and the final status, were sometimes
 # cut off on a loaded machine)
@@ -63,6 +68,7 @@ class LiveView:
         self._pending: list[str] = []
         self._wake = threading.Event()
         self._last_subscribe = 0.0
+        self._subscribed_topics: set[str] = set()
         self._closed = False
         self.messages = 0
         threading.Thread(target=self._resend, name="live-latched", daemon=True).start()
@@ -108,6 +114,7 @@ class LiveView:
     def _subscribed(self, topic: str) -> None:
         with self._lock:
             self._pending.append(topic)
+            self._subscribed_topics.add(topic)
             self._last_subscribe = time.monotonic()
         self.client_seen.set()
         self._wake.set()
@@ -128,17 +135,21 @@ class LiveView:
                         ch.log(data, log_time=t)
 
     def wait_for_client(self, timeout_s: float) -> bool:
-        """Block until a client subscribed (True) and its subscriptions settled, or until
-        the timeout (False)."""
+        """Block until a client subscribed (True) and its subscriptions settled (every
+        channel subscribed and in force, or _PARTIAL_QUIET without a new subscription), or
+        until the timeout (False)."""
         end = time.monotonic() + timeout_s
         if not self.client_seen.wait(timeout_s):
             return False
         while True:
             with self._lock:
                 quiet = time.monotonic() - self._last_subscribe
-            if quiet >= _SETTLE or time.monotonic() > end:
+                every = self._subscribed_topics >= set(self._channels)
+            if (every and quiet >= _SETTLE) or quiet >= _PARTIAL_QUIET:
                 return True
-            time.sleep(_SETTLE - quiet)
+            if time.monotonic() > end:
+                return True
+            time.sleep(0.05)
 
     def close(self) -> None:
         if self.client_seen.is_set():
