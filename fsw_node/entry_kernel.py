@@ -237,8 +237,10 @@ def entry_cycle(
 
 @njit
 def _sum(a: np.ndarray) -> float:
-    """numpy's float64 sum of a contiguous array (pairwise: eight partial sums from 8
-    elements on, added in a fixed tree; a plain running sum below 8)."""
+    """numpy's float64 sum of a contiguous array of up to 128 elements (eight partial sums
+    from 8 elements on, added in a fixed tree; a plain running sum below 8; numpy splits
+    longer arrays in halves, which this does not: the entry control sums 8 on-times)."""
+    assert a.shape[0] <= 128
     n = a.shape[0]
     if n < 8:
         s = 0.0
