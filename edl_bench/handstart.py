@@ -38,7 +38,8 @@ from edl_bench.dds import (
     write_profile,
 )
 from edl_bench.harness import node_command, params_yaml, recorder_command
-from edl_bench.launcher import run_parameters
+from edl_bench.launcher import RECORDER_LAG, run_parameters
+from edl_ros.topics import by_name
 
 DEFAULT_DOMAIN = 0  # outside the 1..100 that `edl run` leases, so the two never meet
 
@@ -86,7 +87,9 @@ def write_recipe(
         text = "".join(f"# {ln}\n" for ln in _wrap(dds.warning())) + text
     env_file.write_text(text)
     bag = Path(bag).resolve() if bag else out / "bag"
-    commands = {"recorder": recorder_command(bag)}
+    # lock-step: the sim waits while the recorder lags (sim_node.node; as edl run's bench)
+    params["sim_node"]["recorder_lag"] = RECORDER_LAG
+    commands = {"recorder": recorder_command(bag, progress_topic=by_name("truth/state").full)}
     for node, p in params.items():
         f = out / f"{node}.yaml"
         f.write_text(params_yaml(p))

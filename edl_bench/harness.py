@@ -165,10 +165,15 @@ def node_command(exe: str, params_file: Path) -> list[str]:
 
 
 def recorder_command(
-    bag_dir: Path, topics_file: Path | None = None, custom_file: Path | None = None
+    bag_dir: Path,
+    topics_file: Path | None = None,
+    custom_file: Path | None = None,
+    progress_topic: str | None = None,
 ) -> list[str]:
     """How the recorder is started (no topics file: the bench's whole topic table)."""
     cmd = [str(BIN / "edl_recorder"), "--bag-dir", str(bag_dir)]
+    if progress_topic is not None:
+        cmd += ["--progress-topic", progress_topic]
     if topics_file is not None:
         cmd += ["--topics", str(topics_file)]
     if custom_file is not None:
@@ -240,10 +245,16 @@ class Harness:
     def node(self, exe: str, params: dict[str, Any]) -> Proc:
         return self.start(exe, node_command(exe, self.params_file(exe, params)))
 
-    def recorder(self, bag_dir: Path, topics: Iterable[Topic], custom: dict | None = None) -> Proc:
+    def recorder(
+        self,
+        bag_dir: Path,
+        topics: Iterable[Topic],
+        custom: dict | None = None,
+        progress_topic: str | None = None,
+    ) -> Proc:
         tf = self.write("topics.yaml", yaml.safe_dump(topic_list(topics)))
         cf = self.write("custom.json", json.dumps(custom)) if custom else None
-        return self.start("recorder", recorder_command(bag_dir, tf, cf))
+        return self.start("recorder", recorder_command(bag_dir, tf, cf, progress_topic))
 
     def module(self, name: str, module: str, args: list[str]) -> Proc:
         return self.start(name, [str(BIN / "python"), "-m", module, *args, *ros_args(name)])

@@ -42,8 +42,12 @@ from edl_bench.dds import DdsOptIn
 from edl_bench.harness import BenchError, Harness, read_json, ros_args
 from edl_bench.scenario import RunSpec
 from edl_ros import executors
-from edl_ros.topics import FAULT_TOPICS, TIMING_TOPICS, TOPICS
+from edl_ros.topics import FAULT_TOPICS, TIMING_TOPICS, TOPICS, by_name
 from fault_node.plan import FaultPlan
+
+# Cycles the recorder may fall behind a lock-step run before the sim waits for it (below
+# the streams' writer history of 1000: sim_node.node).
+RECORDER_LAG = 400
 
 __all__ = ["BenchError", "bench_nodes", "node_parameters", "run_bench", "run_parameters"]
 
@@ -148,7 +152,11 @@ def run_bench(
                 params["fsw_node"].update(
                     diagnostics=True, own_clock=True, cycle=float(spec.cycle), rate=float(pacing[1])
                 )
-        h.recorder(out, topics, custom)
+        if pacing[0] == "realtime":
+            h.recorder(out, topics, custom)
+        else:  # lock-step: the sim waits while the recorder lags (sim_node.node)
+            h.recorder(out, topics, custom, progress_topic=by_name("truth/state").full)
+            params["sim_node"]["recorder_lag"] = RECORDER_LAG
         if live is not None:
             _start_live(h, *live)
             for p in params.values():  # one reader more: the bridge

@@ -10,8 +10,11 @@ recorded CDR bytes; what the flight software puts out (fsw/command, fsw/events,
 fsw/phase, fsw/nav, fsw/odom) is recorded to DIR with the inputs fed. Flow control: cycle
 k is published only once the command of cycle k - W has come back (W = 1 is strict
 lock-step; the node buffers inputs by cycle, and W stays far below the topics' keep_last
-depth of 1000, so nothing is dropped). At the end the player publishes sim/status FINISHED, on which
-fsw_node exits.
+depth of 1000, so nothing is dropped), and only while the recorder has taken all but
+RECORDER_LAG of the commands back (it reports that on recorder/progress): a recorder
+starved on a busy machine otherwise falls behind by more than the node's writer history,
+and the writer drops what the recorder has not taken yet. At the end the player publishes
+sim/status FINISHED, on which fsw_node exits.
 
 In process (`replay_inprocess`, edl_ros/cycles.py): the same inputs,
 deserialised exactly as fsw_node does, stepped through a FlightSoftware core; the fast path
@@ -53,6 +56,9 @@ __all__ = [
 ]
 
 NODES = {"fsw": "fsw_node"}
+# Commands the recorder may be behind the player (plus the window: below the writers'
+# keep_last 1000).
+RECORDER_LAG = 400
 OUTPUT_TOPICS = ("fsw/command", "fsw/events", "fsw/phase", "fsw/nav", "fsw/odom", "sim/status")
 
 
@@ -87,6 +93,11 @@ def run_replay(
 
     if node not in NODES:
         raise ValueError(f"unknown node {node!r} (known: {sorted(NODES)})")
+    if not 1 <= window < 1000 - RECORDER_LAG:
+        raise ValueError(
+            f"window {window}: must be 1..{999 - RECORDER_LAG} (with the recorder's allowed lag "
+            f"of {RECORDER_LAG}, below the topics' keep_last depth of 1000)"
+        )
     bag, out = Path(bag), Path(out)
     bag_files(bag)  # BagReadError now if there is no bag there
     check_bag(bag)  # ... or if it is damaged: read whole before anything starts
@@ -100,9 +111,11 @@ def run_replay(
         if has_bus(bag):  # a run with a fault plan: the inputs as read behind the injector
             params["fault_bus"] = True
         result_file = h.work / "player.json"
-        h.recorder(out, [t for t in TOPICS if t.name in OUTPUT_TOPICS])
+        cmd_topic = next(t.full for t in TOPICS if t.name == "fsw/command")
+        h.recorder(out, [t for t in TOPICS if t.name in OUTPUT_TOPICS], progress_topic=cmd_topic)
         h.node(NODES[node], params)
         player_args = ["--bag", str(bag), "--window", str(window), "--timeout", str(timeout)]
+        player_args += ["--recorder-lag", str(RECORDER_LAG)]
         h.module("player", "edl_ros.player", [*player_args, "--result", str(result_file)])
         try:
             h.watch("player", limit_s=3600.0)

@@ -10,7 +10,12 @@ flight software read it behind the injector (edl_ros.cycles.load_bus_inputs; fsw
 fault/*, then the frame tick on fault/frame. Cycle k goes out only once the command of a cycle
 >= k - W has come back on fsw/command (W = 1: strict lock-step); a cycle whose command
 never comes (e.g. a crafted missing IMU sample the node skips) does not block, since any
-later command counts. After the last cycle it waits for the commands to come back (or
+later command counts. With `--recorder-lag L`, it also waits for the recorder (run with
+`--progress-topic` on fsw/command; edl_ros.recorder) to have taken all but L of the
+commands back so far: the player runs as fast as the node answers, and a recorder starved
+for a few seconds would otherwise fall more than the writers' history (keep_last 1000)
+behind, and the node's reliable writers would drop what it had not yet taken.
+After the last cycle it waits for the commands to come back (or
 for `timeout` s without progress), publishes sim/status FINISHED (transient local: the
 node exits on it) and writes a JSON result. Started and watched by edl_bench.replay
 (through edl_bench.harness).
@@ -54,6 +59,18 @@ class Player(EdlNode):
         self.n_cmd = 0
         self.t_progress = time.monotonic()
         self.s_cmd = self.input("fsw/command", self._on_cmd)
+        self.recorded = 0
+        self.s_rec = None
+        if args.recorder_lag:
+            from rclpy.qos import QoSProfile, ReliabilityPolicy
+            from std_msgs.msg import UInt64
+
+            qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+            self.s_rec = self.create_subscription(UInt64, "recorder/progress", self._on_rec, qos)
+
+    def _on_rec(self, msg) -> None:
+        self.recorded = max(self.recorded, int(msg.data))
+        self.t_progress = time.monotonic()
 
     def _on_cmd(self, cmd: Command) -> None:
         self.n_cmd += 1
@@ -61,8 +78,10 @@ class Player(EdlNode):
         self.t_progress = time.monotonic()
 
     def _wait(self, cycle: int, timeout: float) -> bool:
-        """Spin until a command of a cycle >= `cycle` is back; False on a stall."""
-        while self.last_cmd < cycle:
+        """Spin until a command of a cycle >= `cycle` is back (and the recorder, if it is
+        waited on, is close enough behind); False on a stall."""
+        lag = self.args.recorder_lag
+        while self.last_cmd < cycle or (lag and self.recorded < self.n_cmd - lag):
             if time.monotonic() - self.t_progress > timeout:
                 return False
             self.spin_once(timeout_sec=0.01)
@@ -74,7 +93,8 @@ class Player(EdlNode):
                 **{k: (p, READERS) for k, p in self.pubs.items() if k != "clock"},
                 "clock": (self.pubs["clock"], 1),
             },
-            {"fsw/command": (self.s_cmd, 1)},
+            {"fsw/command": (self.s_cmd, 1)}
+            | ({} if self.s_rec is None else {"recorder/progress": (self.s_rec, 1)}),
             what="the node under replay",
         )
         t0 = time.perf_counter()
@@ -112,7 +132,12 @@ class Player(EdlNode):
             Path(self.args.result).write_text(json.dumps(res))
         if stalled:
             print(
-                f"player: no command back for {self.args.timeout} s after cycle {self.last_cmd}",
+                f"player: no command back for {self.args.timeout} s after cycle {self.last_cmd}"
+                + (
+                    f" (the recorder has taken {self.recorded} of {self.n_cmd})"
+                    if self.recorded < self.n_cmd - (self.args.recorder_lag or self.n_cmd)
+                    else ""
+                ),
                 file=sys.stderr,
                 flush=True,
             )
@@ -144,9 +169,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--window", type=int, default=50)
     ap.add_argument("--timeout", type=float, default=30.0)
     ap.add_argument("--result", default=None)
+    ap.add_argument("--recorder-lag", type=int, default=0, help="0: do not wait on a recorder")
     args = ap.parse_args(remove_ros_args(argv)[1:])
     if not 1 <= args.window < 1000:
         ap.error("--window must be 1..999 (below the topics' keep_last depth of 1000)")
+    if args.recorder_lag and not 1 <= args.window + args.recorder_lag < 1000:
+        ap.error("--window plus --recorder-lag must stay below the keep_last depth of 1000")
     return run_node(lambda: Player(args), args=argv)
 
 

@@ -90,6 +90,16 @@ def bench_topics() -> list[tuple[str, str, QosSpec]]:
 READER_DEPTH = 10_000
 
 
+# With a progress topic (``--progress-topic``), the recorder publishes on ~/progress
+# (std_msgs/UInt64) how many messages of that topic it has taken so far: every
+# PROGRESS_EVERY of them and on each flush. A producer that can wait (the replay player)
+# holds back while the recorder lags, so a starved recorder never falls further behind a
+# writer than the writer's own history (keep_last 1000 on the streams): past that, a
+# reliable keep_last writer drops its oldest unacknowledged samples, whatever the reader's
+# depth.
+PROGRESS_EVERY = 20
+
+
 def reader_qos(q: QosSpec) -> QosSpec:
     if q.history != "keep_last" or q.depth >= READER_DEPTH or q.durability != "volatile":
         return q
@@ -127,10 +137,16 @@ class Recorder(Node):
         flush_period_s: float = 1.0,
         share_roots: Any = None,
         custom_data: Mapping[str, str] | None = None,
+        progress_topic: str | None = None,
         **node_kwargs: Any,
     ) -> None:
         super().__init__(node_name, **node_kwargs)
         self.shutdown_requested = False
+        self._progress_pub = None
+        self._progress_topic = (
+            None if progress_topic is None else self.resolve_topic_name(progress_topic)
+        )
+        self.progress_count = 0
         self._times = LogClock(share_roots)
         self._pending: list[tuple[str, str, bytes]] = []
         self._clock_topic_name = self.resolve_topic_name(clock_topic)
@@ -166,6 +182,15 @@ class Recorder(Node):
                     clock_cls, self._clock_topic_name, self._on_clock_raw, qos, raw=True
                 )
             )
+        if self._progress_topic is not None:
+            if self._progress_topic not in {e[0] for e in entries}:
+                raise ValueError(f"progress topic {self._progress_topic} is not recorded")
+            from std_msgs.msg import UInt64
+
+            self._progress_msg = UInt64()
+            self._progress_pub = self.create_publisher(
+                UInt64, "~/progress", QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+            )
         self.create_service(Trigger, "~/shutdown", self._on_shutdown)
         if flush_period_s > 0:  # wall-clock timer: bounds what a SIGKILL can lose
             self.create_timer(flush_period_s, self._flush)
@@ -175,8 +200,17 @@ class Recorder(Node):
             if topic == self._clock_topic_name:
                 self._on_clock_raw(data)
             self._record(topic, mtype, data)
+            if topic == self._progress_topic:
+                self.progress_count += 1
+                if self.progress_count % PROGRESS_EVERY == 0:
+                    self._publish_progress()
 
         return cb
+
+    def _publish_progress(self) -> None:
+        if self._progress_pub is not None:
+            self._progress_msg.data = self.progress_count
+            self._progress_pub.publish(self._progress_msg)
 
     def _on_clock_raw(self, data: bytes) -> None:
         self._times.on_clock(stamp_from_cdr(data))
@@ -197,6 +231,7 @@ class Recorder(Node):
     def _flush(self) -> None:
         if not self.bag.closed:
             self.bag.flush()
+        self._publish_progress()
 
     def _on_shutdown(self, request: Any, response: Any) -> Any:
         self.request_shutdown()
@@ -250,6 +285,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--run-name", default=None, help="file stem (default: bag dir name)")
     ap.add_argument("--clock-topic", default="/clock")
     ap.add_argument("--flush-period", type=float, default=1.0, help="s of wall time; 0: off")
+    ap.add_argument(
+        "--progress-topic",
+        default=None,
+        help="publish on ~/progress how many messages of this recorded topic were taken",
+    )
     args = ap.parse_args(remove_ros_args(args=argv)[1:])
     rclpy.init(args=argv)
     rec = None
@@ -261,6 +301,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             custom_data=json.loads(Path(args.custom).read_text()) if args.custom else None,
             clock_topic=args.clock_topic,
             flush_period_s=args.flush_period,
+            progress_topic=args.progress_topic,
         )
         spin_until_shutdown(rec)
         print(f"recorder: wrote {rec.bag.message_count} messages to {rec.bag.path}", flush=True)

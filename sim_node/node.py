@@ -11,6 +11,12 @@ waits for no flight software.
 Before cycle 0 it waits until each stream has `min_subscribers` readers (the recorder and
 the node that consumes it) and /clock the recorder's and every sim-time node's, so a
 recorder started before or after the nodes gets every message from the first cycle on.
+In lock-step with `recorder_lag` L > 0 (the launcher's runs: edl_bench.launcher), it also
+holds cycle k back until the recorder has taken all but L of the truth/state messages
+published so far (it reports them on recorder/progress: edl_ros.recorder): a lock-step
+runs as fast as its nodes answer, and a recorder starved for seconds on a loaded machine
+would otherwise fall more than the streams' writer history (keep_last 1000) behind, and the
+reliable writers would drop what it had not yet taken.
 
 Real time (`pacing: realtime`, `rate` R): cycle k starts at wall time t0 + k dt / R; the
 sim publishes it, gives the flight software until the next cycle's start for command k,
@@ -71,6 +77,7 @@ class SimNode(EdlNode):
                 "pacing": ("lockstep", "lockstep (wait for each command) or realtime"),
                 "rate": (1.0, "realtime: sim seconds per wall-clock second"),
                 "deadline_policy": ("count", "realtime, a late command: count, warn or fail"),
+                "recorder_lag": (0, "lockstep: truth/state messages the recorder may lag; 0: any"),
             },
         )
         self.stall_timeout = float(self.params["stall_timeout"])
@@ -106,6 +113,17 @@ class SimNode(EdlNode):
         if self.policy not in ("count", "warn", "fail"):
             raise ValueError(f"deadline_policy {self.policy!r}: count, warn or fail")
         self.p_diag = self.output("/diagnostics") if self.pacing == "realtime" else None
+        self.recorder_lag = int(self.params["recorder_lag"]) if self.pacing == "lockstep" else 0
+        if not 0 <= self.recorder_lag < 1000:
+            raise ValueError(f"recorder_lag {self.recorder_lag}: 0..999 (writers keep 1000)")
+        self.n_published = self.recorded = 0
+        self.s_rec = None
+        if self.recorder_lag:
+            from rclpy.qos import QoSProfile, ReliabilityPolicy
+            from std_msgs.msg import UInt64
+
+            qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+            self.s_rec = self.create_subscription(UInt64, "recorder/progress", self._on_rec, qos)
         self.result = {"finish_reason": "interrupted"}
         rig = getattr(self, "checkpoint_manifest", {}).get("rig", {})
         self._touchdown_sent = bool(rig.get("touchdown_sent", False))
@@ -116,6 +134,22 @@ class SimNode(EdlNode):
     def _on_cmd(self, cmd: Command) -> None:
         self.commands[int(cmd.cycle)] = cmd
 
+    def _on_rec(self, msg) -> None:
+        self.recorded = max(self.recorded, int(msg.data))
+
+    def _wait_recorder(self) -> bool:
+        """Spin until the recorder is at most recorder_lag truth messages behind; False if
+        it makes no progress within stall_timeout."""
+        deadline = time.monotonic() + self.stall_timeout
+        seen = self.recorded
+        while self.recorded < self.n_published - self.recorder_lag:
+            if self.recorded > seen:
+                seen, deadline = self.recorded, time.monotonic() + self.stall_timeout
+            elif time.monotonic() > deadline:
+                return False
+            self.spin_once(timeout_sec=0.01)
+        return True
+
     def _status(self, state: int, detail: str) -> None:
         s = self.sim
         self.p_status.publish(Status(state, s.cycle, s.t, s.dt, detail))
@@ -125,6 +159,7 @@ class SimNode(EdlNode):
         self.p_clock.publish_raw(convert.clock(self.epoch, s.t))
         truth = s.truth()
         self.p_truth.publish(truth)
+        self.n_published += 1
         self.p_imu.publish(s.imu())
         self.p_disc.publish(s.discrete())
         stamp = convert.stamp_ns(self.epoch, s.t)
@@ -159,6 +194,8 @@ class SimNode(EdlNode):
     def run(self) -> int:
         n = int(self.params["min_subscribers"])
         subs = {} if self.script else {self.command_topic: (self.s_cmd, 1)}
+        if self.s_rec is not None:
+            subs["recorder/progress"] = (self.s_rec, 1)
         n_fsw = max(1, n - 1) if self.script else n  # no flight software reads them
         diag = {"/diagnostics": (self.p_diag, 1)} if self.p_diag is not None else {}
         self.wait_for_peers(
@@ -189,6 +226,17 @@ class SimNode(EdlNode):
             return self._run_realtime(t0)
         while True:
             self._publish_cycle()
+            if self.recorder_lag and not self._wait_recorder():
+                why = (
+                    f"lock-step stalled: the recorder took no truth/state for "
+                    f"{self.stall_timeout:.1f} s while {self.n_published - self.recorded} "
+                    f"behind (allowed: {self.recorder_lag})"
+                )
+                self.get_logger().error(why)
+                self._status(Status.FAILED, why)
+                self.result = {"finish_reason": "stalled", "detail": why}
+                self._linger()
+                return 3
             if self.script is not None:
                 mach, agl = sim.probe()
                 cmd = self.script.command_at(sim.cycle, sim.t, mach, agl)

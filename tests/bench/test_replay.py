@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
+from pathlib import Path
 
 import pytest
 
@@ -18,6 +20,9 @@ from edl_bench.replay import (
 )
 from edl_bench.scenario import load_scenario
 from edl_ros.bag import read_messages
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from _recorder_stop import stop_once_recording  # noqa: E402
 
 
 def _events(bag) -> list[tuple]:
@@ -122,3 +127,20 @@ def test_bench_replay_of_a_drop_with_an_invalid_radar_does_not_separate(drop_inp
     names = [m.msg.name for m in read_messages(tmp_path / "out", ["/edl/fsw/events"])]
     pyros = [p for m in read_messages(tmp_path / "out", ["/edl/fsw/command"]) for p in m.msg.pyro]
     assert "lander_separation" not in names and pyros == []
+
+
+def test_a_recorder_stopped_for_seconds_loses_no_command(nominal_inprocess, tmp_path):
+    """The player runs as fast as the node answers. The recorder process is stopped
+    (SIGSTOP: its DDS threads too, as a starved process on a loaded machine) for 3 s once
+    messages flow: far more than the writers' history of 1000 cycles goes out meanwhile
+    unless the player waits on the recorder's progress, and a reliable keep_last writer
+    drops what its reader has not taken (without that wait this lost ~5600 of the
+    nominal's commands). Every command must be in the bag."""
+    inputs = load_inputs(nominal_inprocess)[:6000]
+    bag = write_inputs_bag(inputs, tmp_path / "crafted")
+    out = tmp_path / "replay"
+    stopped = stop_once_recording(out, 3.0)
+    res = run_replay(bag, "fsw", out, scenario="nominal", seed=0)
+    assert stopped, "the recorder was never seen recording"
+    assert res["complete"] and res["commands"] == 6000
+    assert sorted(_commands(out)) == list(range(6000))

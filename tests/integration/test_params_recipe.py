@@ -11,7 +11,7 @@ import yaml
 
 from edl_bench import dds
 from edl_bench.cli import main
-from edl_bench.launcher import run_parameters
+from edl_bench.launcher import RECORDER_LAG, run_parameters
 from edl_bench.scenario import load_scenario
 
 BIN = Path(sys.executable).parent
@@ -31,6 +31,8 @@ def test_params_files_are_the_runs_with_waits_forever(tmp_path, capsys):
         got = _params(tmp_path / f"{node}.yaml")
         assert got.pop("use_sim_time") is True
         assert got.pop("discovery_timeout") == 0.0  # start in any order, at any pace
+        if node == "sim_node":  # it waits while the recorder lags, as on edl run's bench
+            assert got.pop("recorder_lag") == RECORDER_LAG
         exp = dict(want[node])
         exp.pop("discovery_timeout")
         assert got == exp, node
@@ -44,7 +46,8 @@ def test_params_files_are_the_runs_with_waits_forever(tmp_path, capsys):
     env = (tmp_path / "env.sh").read_text()
     assert "export ROS_DOMAIN_ID=7" in env
     assert f"export FASTRTPS_DEFAULT_PROFILES_FILE={dds.LOOPBACK_PROFILE}" in env
-    assert f"edl_recorder --bag-dir {tmp_path}/bag --ros-args" in printed
+    progress = "--progress-topic /edl/truth/state"
+    assert f"edl_recorder --bag-dir {tmp_path}/bag {progress} --ros-args" in printed
     assert printed.count(f"source {tmp_path}/env.sh && ") == 4
 
 

@@ -1,0 +1,47 @@
+"""Find the recorder process of a bench run, to stop it (SIGSTOP) as a loaded machine
+starves it."""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+from pathlib import Path
+
+
+def recorder_pid(out) -> int | None:
+    """The pid of the recorder process writing to `out` (its command line names it)."""
+    for proc in Path("/proc").iterdir():
+        if not proc.name.isdigit():
+            continue
+        try:
+            argv = (proc / "cmdline").read_bytes().split(b"\0")
+        except OSError:
+            continue
+        if any(a.endswith(b"edl_recorder") for a in argv) and str(out).encode() in argv:
+            return int(proc.name)
+    return None
+
+
+def stop_once_recording(out: Path, seconds: float, min_bytes: int = 20_000) -> list[int]:
+    """In a thread: once the recorder writing to `out` has written `min_bytes` (past its
+    header and first flush: messages flow), stop it for `seconds`, then let it go on.
+    Returns the list the pid is appended to when it was stopped."""
+    stopped: list[int] = []
+
+    def run() -> None:
+        deadline = time.monotonic() + 300.0
+        while time.monotonic() < deadline:
+            pid = recorder_pid(out)
+            mcaps = list(out.glob("*.mcap"))
+            if pid and mcaps and mcaps[0].stat().st_size > min_bytes:
+                os.kill(pid, signal.SIGSTOP)
+                stopped.append(pid)
+                time.sleep(seconds)
+                os.kill(pid, signal.SIGCONT)
+                return
+            time.sleep(0.02)
+
+    threading.Thread(target=run, daemon=True).start()
+    return stopped
