@@ -40,6 +40,7 @@ from .integrator import (
     STOP_DISTANCE,
     STOP_GROUND,
     STOP_NONE,
+    rk4_cycle,
     rk4_steps,
     stop_value,
 )
@@ -95,6 +96,8 @@ class TruthSim(Sensing, Commands):
         self._t_fine = (-1e9, -1e9, -1e9)  # when each window last opened
         self.rk4_steps: dict[int, int] = {}  # RK4 steps taken, by number of bodies (benchmark)
         self._slack_seen = 0
+        self._cand_key: tuple = ()  # (train, model) of the cached _cand (_candidates)
+        self._cand = np.zeros(0, dtype=np.int64)
         self._jn_total = np.zeros(5, dtype=np.int64)  # junction counters of earlier trains
         self.locate_taut = bool(locate_taut)
         self.wrist = parachute_model == "wrist"
@@ -241,16 +244,18 @@ class TruthSim(Sensing, Commands):
         if self.finished:
             raise RuntimeError("TruthSim.advance() after the run finished")
         n0 = len(self.pending_events)
-        self.y[-dyn.N_AUX :] = 0.0
-        self.diag_l[:, 2] = 0.0
         t, t_end = self.cycle * self.dt, (self.cycle + 1) * self.dt
         t_start, model_start = t, self.model
-        y_start = self.y.copy() if ground.candidates(self.train) else None
+        cand = self._candidates()
+        y_start = self.y.copy() if cand.shape[0] else None
         n = self._substeps()
         h = self.dt / n
+        start = True  # rk4_cycle zeroes the IMU accumulators and the peak tensions first
+        fresh = False  # the figures the last rk4_cycle returned are those of the end state
+        nb = len(self.train.bodies)
         while n > 0:
             mode, sb, sb2, pts, dist = self._stop_mode()
-            t, done, stopped = rk4_steps(
+            t, done, stopped, q_end, slack, r0, below = rk4_cycle(
                 t,
                 self.y,
                 h,
@@ -265,13 +270,16 @@ class TruthSim(Sensing, Commands):
                 dist,
                 self.locate_taut,
                 self.yprev,
+                start,
+                cand,
+                self.env.ground_radius,
             )
+            start, fresh = False, True
             n -= done
-            self.rk4_steps[len(self.train.bodies)] = (
-                self.rk4_steps.get(len(self.train.bodies), 0) + done
-            )
+            self.rk4_steps[nb] = self.rk4_steps.get(nb, 0) + done
             if not stopped:
                 break
+            fresh = False
             t = self._locate(t - h, h, mode, sb, sb2, pts, dist)
             self._on_stop(mode, t)
             rem = t_end - t
@@ -279,10 +287,15 @@ class TruthSim(Sensing, Commands):
                 break
             n = max(1, math.ceil(rem / (self.dt / self._substeps(t)) - 1e-9))
             h = rem / n
-        self._q_end = _max_nan(self.diag_b[:, dyn.DB_QBAR].tolist())
-        if y_start is not None and self.model is model_start:
-            self._settle(y_start, t_start, t_end)
-        slack = int(self.model.jn_stat[dyn.JS_SLACK])
+            cand = self._candidates()
+            nb = len(self.train.bodies)
+        if not fresh:  # the loop ended on a located stop: read them from the state
+            q_end = _max_nan(self.diag_b[:, dyn.DB_QBAR].tolist())
+            slack = int(self.model.jn_stat[dyn.JS_SLACK])
+            r0, below = norm(self.y[0:3]), True
+        self._q_end = q_end
+        if y_start is not None and self.model is model_start and below:
+            fresh = fresh and not self._settle(y_start, t_start, t_end)
         if slack > self._slack_seen and not self.train.grounded:
             self._open_fine(1, t_end)  # the train went slack in this cycle (in flight)
         self._slack_seen = slack
@@ -301,12 +314,24 @@ class TruthSim(Sensing, Commands):
         )
         self.ideal_imu = ideal
         self._last_imu = self.imu_model.measure(ideal) if self.imu_model else ideal
-        self._check_entry()
+        self._check_entry(r0 if fresh else None)
         if self.touchdown is not None:
             self.finished, self.finish_reason = True, str(Ev.TOUCHDOWN)
         elif self.cycle >= self.n_max_cycles:
             self.finished, self.finish_reason = True, "max_time"
         return self.pending_events[n0:]
+
+    def _candidates(self) -> np.ndarray:
+        """The state offsets of the bodies that can land on their own (ground.candidates),
+        kept while the train and the model are the same objects (trains are replaced,
+        never edited)."""
+        train, model = self.train, self.model
+        key = self._cand_key
+        if not key or key[0] is not train or key[1] is not model:
+            idx = ground.candidates(train)
+            self._cand = np.array([int(model.b_off[i]) for i in idx], dtype=np.int64)
+            self._cand_key = (train, model)
+        return self._cand
 
     def _locate(
         self, t0: float, h: float, mode: int, sb: int, sb2: int, pts: np.ndarray, dist: float
@@ -361,8 +386,9 @@ class TruthSim(Sensing, Commands):
                 t=t,
             )
 
-    def _settle(self, y_start: np.ndarray, t0: float, t1: float) -> None:
-        """Jettisoned bodies whose CG went below the ground come to rest on it (ground.py)."""
+    def _settle(self, y_start: np.ndarray, t0: float, t1: float) -> bool:
+        """Jettisoned bodies whose CG went below the ground come to rest on it (ground.py);
+        True if any did."""
         self.train, contacts = ground.settle(
             self.train, self.y, y_start, self.model, self.env, t0, t1
         )
@@ -375,11 +401,14 @@ class TruthSim(Sensing, Commands):
                 f"{n:.1f} m north of the site origin",
                 t=c.t,
             )
+        return bool(contacts)
 
-    def _check_entry(self) -> None:
+    def _check_entry(self, r: float | None = None) -> None:
+        """The entry interface; `r`: |position of body 0| if the caller has it."""
         if self.entered or self.kind != "entry":
             return
-        r = norm(self.y[0:3])
+        if r is None:
+            r = norm(self.y[0:3])
         if r <= self.interface_radius:
             self.entered = True
             self._event(Ev.ENTRY, f"entry interface crossed (radius {r:.0f} m)")

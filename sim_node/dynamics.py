@@ -223,7 +223,12 @@ def probe(M: Model, y: np.ndarray, b: int, ground_radius: float) -> tuple[float,
     """(Mach, CG height above the ground sphere [m]) of body b at y: the Mach number the
     right-hand side would put in DB_MACH, without evaluating the rest of it (nothing in
     the model or the diagnostics moves). One compiled call."""
-    return _probe_flat(M.fb, M.ib, M.lay, y, b, ground_radius, np.empty((3, 3)), np.empty(3))
+    return _probe_flat(M.fb, M.ib, M.lay, y, b, ground_radius, _PROBE_E, _PROBE_VR)
+
+
+# probe's scratch (mach_at writes both before it reads them; nothing keeps them)
+_PROBE_E = np.empty((3, 3))
+_PROBE_VR = np.empty(3)
 
 
 @njit

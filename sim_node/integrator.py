@@ -18,7 +18,7 @@ from edl_core.jit import fma, njit
 
 from .dynamics import Model, Work, make_work, rhs_ws
 from .junction import spring_point
-from .model import JN_MASS, from_flat
+from .model import DB_QBAR, JN_MASS, JS_SLACK, N_AUX, from_flat
 from .rotation import dcm_at
 
 STOP_NONE = 0
@@ -302,6 +302,90 @@ def rk4_steps(
     return _rk4_steps_flat(
         t, y, h, n, M.fb, M.ib, M.lay, diag_b, diag_l, mode, sb, sb2, pts, dist, locate_taut,
         yprev,
+    )  # fmt: skip
+
+
+@njit
+def _rk4_cycle_flat(
+    t: float,
+    y: np.ndarray,
+    h: float,
+    n: int,
+    fb: np.ndarray,
+    ib: np.ndarray,
+    lay: np.ndarray,
+    diag_b: np.ndarray,
+    diag_l: np.ndarray,
+    mode: int,
+    sb: int,
+    sb2: int,
+    pts: np.ndarray,
+    dist: float,
+    locate_taut: bool,
+    yprev: np.ndarray,
+    start: bool,
+    cand: np.ndarray,
+    ground_radius: float,
+) -> tuple[float, int, int, float, int, float, bool]:
+    """rk4_steps_m with what TruthSim.advance does around it in the same call (see
+    rk4_cycle)."""
+    if start:
+        for i in range(y.shape[0] - N_AUX, y.shape[0]):
+            y[i] = 0.0
+        for i in range(diag_l.shape[0]):
+            diag_l[i, 2] = 0.0
+    M = from_flat(fb, ib, lay)
+    t, done, stopped = rk4_steps_m(
+        t, y, h, n, M, diag_b, diag_l, mode, sb, sb2, pts, dist, locate_taut, yprev
+    )
+    # the largest dynamic pressure as np.maximum.reduce gives it (a NaN anywhere wins)
+    q = diag_b[0, DB_QBAR]
+    for i in range(1, diag_b.shape[0]):
+        v = diag_b[i, DB_QBAR]
+        if v > q or v != v:
+            q = v
+    # |r| of body 0 and of the candidates' CGs as edl_core.rotation.norm (numpy's dot
+    # product: fused, left to right)
+    r0 = np.sqrt(fma(y[2], y[2], fma(y[1], y[1], y[0] * y[0])))
+    below = False
+    for j in range(cand.shape[0]):
+        o = cand[j]
+        r = np.sqrt(fma(y[o + 2], y[o + 2], fma(y[o + 1], y[o + 1], y[o] * y[o])))
+        if not r - ground_radius > 0.0:  # as ground.settle skips a body (NaN: not skipped)
+            below = True
+    return t, done, stopped, q, M.jn_stat[JS_SLACK], r0, below
+
+
+def rk4_cycle(
+    t: float,
+    y: np.ndarray,
+    h: float,
+    n: int,
+    M: Model,
+    diag_b: np.ndarray,
+    diag_l: np.ndarray,
+    mode: int,
+    sb: int,
+    sb2: int,
+    pts: np.ndarray,
+    dist: float,
+    locate_taut: bool,
+    yprev: np.ndarray,
+    start: bool,
+    cand: np.ndarray,
+    ground_radius: float,
+) -> tuple[float, int, int, float, int, float, bool]:
+    """rk4_steps, and in the same compiled call what a lock-step cycle reads around it
+    (one dispatch instead of several small numpy calls): with `start`, first the IMU
+    accumulators (the last N_AUX entries of y) and the peak line tensions diag_l[:, 2]
+    are zeroed; after the steps it returns (t, steps taken, stopped, the largest
+    diag_b[:, DB_QBAR] (NaN if any is NaN), the junction's slack counter, |position of
+    body 0| [m], whether the CG of any body whose state starts at an offset in `cand`
+    is not above the ground sphere of `ground_radius`: ground.settle has work to do).
+    Each value is the one the numpy form gives, to the last bit."""
+    return _rk4_cycle_flat(
+        t, y, h, n, M.fb, M.ib, M.lay, diag_b, diag_l, mode, sb, sb2, pts, dist, locate_taut,
+        yprev, start, cand, ground_radius,
     )  # fmt: skip
 
 

@@ -75,7 +75,11 @@ class Sensing:
         """(Mach, CG height above ground) of the body carrying the lander at the current
         cycle, exactly as truth() reports them, without building the whole snapshot or
         evaluating the whole right-hand side (dynamics.probe)."""
-        i = self.train.carrier_of("lander")
+        train = self.train
+        key = self.__dict__.get("_probe_key")
+        if key is None or key[0] is not train:  # trains are replaced, never edited
+            key = self._probe_key = (train, train.carrier_of("lander"))
+        i = key[1]
         if i < 0:
             return 0.0, float("nan")
         return dyn.probe(self.model, self.y, i, self.env.ground_radius)
