@@ -53,7 +53,7 @@ import numpy as np
 from edl_core.interp import interp
 from edl_core.names import Ev, FswPhase, Pyro
 
-from .triggers import Trigger, always
+from .triggers import Reason, Trigger, always
 
 PHASES = tuple(FswPhase)
 
@@ -97,11 +97,24 @@ class Sequencer:
     start: tuple[str, ...] = ()  # steps enabled at the first evaluated cycle
     inp: SeqInputs = field(default_factory=SeqInputs)
 
+    def _named(self) -> dict[str, list[Step]]:
+        """The steps of each trigger name, kept while `steps` is the same list."""
+        d = self.__dict__.get("_by_name")
+        if d is None or d[0] is not self.steps:
+            names: dict[str, list[Step]] = {}
+            for s in self.steps:
+                names.setdefault(s.trigger.name, []).append(s)
+            d = self._by_name = (self.steps, names)
+        return d[1]
+
     def step(self, name: str) -> Step:
-        return next(s for s in self.steps if s.trigger.name == name)
+        s = self._named().get(name)
+        if s is None:
+            raise KeyError(f"no step {name!r} in the sequence")
+        return s[0]
 
     def fired(self, name: str) -> bool:
-        return any(s.trigger.name == name and s.trigger.fired for s in self.steps)
+        return any(s.trigger.fired_at is not None for s in self._named().get(name, ()))
 
     def evaluate(self, inp: SeqInputs) -> list[Fired]:
         """Evaluate the enabled triggers in sequence order; a step enabled by one firing
@@ -206,27 +219,31 @@ class EdlSequence(Sequencer):
             Step(Trigger(Ev.ENGINE_OFF, always("touchdown confirmed: engines commanded off"))),
         ]
 
-    def _entry(self) -> tuple[bool, str]:
+    def _entry(self) -> tuple[bool, Reason]:
         a, lim = self.inp.sensed_accel, self.p["entry"]["sensed_acceleration"]
-        return a >= lim, f"sensed acceleration {a:.3f} m/s^2 >= {lim:g} m/s^2"
+        return a >= lim, lambda: f"sensed acceleration {a:.3f} m/s^2 >= {lim:g} m/s^2"
 
-    def _mach(self) -> tuple[bool, str]:
+    def _mach(self) -> tuple[bool, Reason]:
         i, lim = self.inp, self.p["mortar_fire"]["mach"]
-        return i.nav_valid and i.mach <= lim, (
-            f"onboard Mach {i.mach:.3f} <= {lim:g} (navigated speed {i.speed:.1f} m/s, "
-            f"a-priori speed of sound {i.speed_of_sound:.1f} m/s at navigated altitude "
-            f"{i.altitude:.0f} m)"
+        return (
+            i.nav_valid and i.mach <= lim,
+            lambda: (
+                f"onboard Mach {i.mach:.3f} <= {lim:g} (navigated speed {i.speed:.1f} m/s, "
+                f"a-priori speed of sound {i.speed_of_sound:.1f} m/s at navigated altitude "
+                f"{i.altitude:.0f} m)"
+            ),
         )
 
-    def _lock(self) -> tuple[bool, str]:
-        return self.inp.radar_accepted, f"radar altitude {self.inp.radar_altitude:.1f} m accepted"
+    def _lock(self) -> tuple[bool, Reason]:
+        i = self.inp
+        return i.radar_accepted, lambda: f"radar altitude {i.radar_altitude:.1f} m accepted"
 
-    def _separation(self) -> tuple[bool, str]:
+    def _separation(self) -> tuple[bool, Reason]:
         i, lim = self.inp, self.p["lander_separation"]["altitude"]
         ok = self.fired(Ev.RADAR_LOCK) and i.radar_accepted and i.radar_altitude <= lim
-        return ok, f"valid radar altitude {i.radar_altitude:.2f} m <= {lim:g} m"
+        return ok, lambda: f"valid radar altitude {i.radar_altitude:.2f} m <= {lim:g} m"
 
-    def _separation_backup(self) -> tuple[bool, str]:
+    def _separation_backup(self) -> tuple[bool, Reason]:
         i, lim = self.inp, self.p["lander_separation"]["altitude"]
         # only while the radar is not being accepted: a lock on its way (accepted cycles
         # counting toward the lock persistence) is not "never locked"
@@ -236,16 +253,19 @@ class EdlSequence(Sequencer):
             and i.nav_valid
             and i.altitude <= lim
         )
-        return ok, f"radar never locked; IMU-navigated altitude {i.altitude:.1f} m <= {lim:g} m"
+        return (
+            ok,
+            lambda: f"radar never locked; IMU-navigated altitude {i.altitude:.1f} m <= {lim:g} m",
+        )
 
-    def _constant_velocity(self) -> tuple[bool, str]:
+    def _constant_velocity(self) -> tuple[bool, Reason]:
         i, lim = self.inp, self.p["constant_velocity"]["altitude"]
         return (
             i.nav_valid and i.altitude <= lim,
-            f"navigated altitude {i.altitude:.2f} m <= {lim:g} m",
+            lambda: f"navigated altitude {i.altitude:.2f} m <= {lim:g} m",
         )
 
-    def _touchdown(self) -> tuple[bool, str]:
+    def _touchdown(self) -> tuple[bool, Reason]:
         """A leg switch counts once it has been read open below the gate: a switch stuck
         closed since the legs deployed (the Mars Polar Lander failure, without the
         transient) cannot end the descent alone. All switches closed count whatever they
@@ -261,10 +281,13 @@ class EdlSequence(Sequencer):
             self.legs_armed = [a or not c for c, a in zip(legs, self.legs_armed, strict=True)]
         n = sum(counted)
         every = bool(legs) and all(legs)
-        return gate and (n >= td["min_legs"] or every), (
-            f"{sum(legs)} leg switch(es) closed {[int(x) for x in legs]}"
-            f"{'' if every else f', {n} of them seen open below the gate'} at navigated "
-            f"altitude {i.altitude:.2f} m <= {td['gate_altitude']:g} m gate"
+        return (
+            gate and (n >= td["min_legs"] or every),
+            lambda: (
+                f"{sum(legs)} leg switch(es) closed {[int(x) for x in legs]}"
+                f"{'' if every else f', {n} of them seen open below the gate'} at navigated "
+                f"altitude {i.altitude:.2f} m <= {td['gate_altitude']:g} m gate"
+            ),
         )
 
 
@@ -282,10 +305,10 @@ class SeparationSequence(Sequencer):
             )
         ]
 
-    def _separation(self) -> tuple[bool, str]:
-        i = self.inp
-        ok = i.radar_accepted and i.radar_altitude <= self.altitude
-        return ok, f"radar altitude {i.radar_altitude:.2f} m <= {self.altitude:.1f} m"
+    def _separation(self) -> tuple[bool, Reason]:
+        i, lim = self.inp, self.altitude
+        ok = i.radar_accepted and i.radar_altitude <= lim
+        return ok, lambda: f"radar altitude {i.radar_altitude:.2f} m <= {lim:.1f} m"
 
 
 class SoundSpeed:

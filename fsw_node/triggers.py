@@ -23,7 +23,15 @@ from dataclasses import dataclass, field
 # compare equal to the cycle time 805.15.
 TIME_EPS = 1e-6  # [s]
 
-Condition = Callable[[], tuple[bool, str]]
+# A condition returns (holds, reason): the reason a str, or a function of no arguments that
+# makes it (the text is only needed when the trigger fires, and formatting it in every
+# cycle a condition is evaluated cost more than the test itself).
+Reason = str | Callable[[], str]
+Condition = Callable[[], tuple[bool, Reason]]
+
+
+def _text(why: Reason) -> str:
+    return why if why.__class__ is str else why()
 
 
 @dataclass(frozen=True)
@@ -81,11 +89,11 @@ class Trigger:
         self.count = self.count + 1 if holds else 0
         if self.count >= self.persistence:
             suffix = f" for {self.count} consecutive cycle(s)" if self.persistence > 1 else ""
-            return self._fire(t, f"{why}{suffix}")
+            return self._fire(t, f"{_text(why)}{suffix}")
         if self.backup is not None:
             b_holds, b_why = self.backup()
             if b_holds:
-                return self._fire(t, f"backup: {b_why}")
+                return self._fire(t, f"backup: {_text(b_why)}")
         if t - self.enabled_at >= self.backup_time - TIME_EPS:
-            return self._fire(t, f"backup timer {self.backup_time:.3f} s expired ({why})")
+            return self._fire(t, f"backup timer {self.backup_time:.3f} s expired ({_text(why)})")
         return None
