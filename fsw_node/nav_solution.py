@@ -22,7 +22,9 @@ from .navigation import Navigator, RadarUpdate
 
 def solution(nav: Navigator, state: NavState, upd: RadarUpdate) -> NavSolution:
     """The NavSolution of a navigator's current state (`state` = nav.state(cycle))."""
-    return NavSolution(
+    # NavSolution(cycle=..., ...) without the constructor's call, every field in its order
+    out = object.__new__(NavSolution)
+    out.__dict__.update(
         cycle=int(state.cycle),
         t=float(state.t),
         valid=bool(state.valid),
@@ -45,6 +47,7 @@ def solution(nav: Navigator, state: NavState, upd: RadarUpdate) -> NavSolution:
         radar_reopened=upd.reopened,
         mass=float(state.mass),
     )
+    return out
 
 
 def no_solution(cycle: int, t: float, radar_accepted: bool) -> NavSolution:

@@ -124,7 +124,10 @@ class Sequencer:
             self.step(n).trigger.enable(inp.t)
         out: list[Fired] = []
         for s in self.steps:
-            why = s.trigger.evaluate(inp.t)
+            tr = s.trigger
+            if tr.fired_at is not None or tr.enabled_at is None:
+                continue  # what Trigger.evaluate returns None for first, without the call
+            why = tr.evaluate(inp.t)
             if why is None:
                 continue
             out.append(Fired(s.trigger.name, why, s.pyro, s.phase))

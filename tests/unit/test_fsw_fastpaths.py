@@ -72,6 +72,51 @@ def test_navigation_state_equals_the_constructors(fsw):
             assert a == b, f.name
 
 
+def test_navigation_solution_equals_the_constructors(fsw):
+    from edl_core.contract import NavSolution
+    from edl_core.names import Frame
+    from fsw_node.nav_solution import solution
+
+    nav = fsw.nav
+    state = nav.state(7)
+    upd = fsw.radar_update
+    got = solution(nav, state, upd)
+    want = NavSolution(
+        cycle=int(state.cycle),
+        t=float(state.t),
+        valid=bool(state.valid),
+        child_frame_id=Frame.NAV_BODY,
+        position=state.r_mci,
+        velocity=state.v_mci,
+        orientation=state.q_body_mci,
+        angular_velocity=state.w_body,
+        specific_force=state.f_body,
+        covariance=nav.P.reshape(81).copy(),
+        velocity_enu=state.v_enu,
+        altitude=float(state.altitude),
+        altitude_sigma=float(state.altitude_sigma),
+        velocity_sigma=float(state.velocity_sigma),
+        radar_age=float(state.radar_age),
+        radar_altitude_accepted=upd.altitude_accepted,
+        radar_altitude_rejected=upd.altitude_rejected,
+        radar_velocity_accepted=upd.velocity_accepted,
+        radar_velocity_rejected=upd.velocity_rejected,
+        radar_reopened=upd.reopened,
+        mass=float(state.mass),
+    )
+    assert [f.name for f in dataclasses.fields(got)] == list(vars(got))
+    for f in dataclasses.fields(want):
+        a, b = getattr(got, f.name), getattr(want, f.name)
+        assert type(a) is type(b), f.name
+        if isinstance(b, np.ndarray):
+            assert a.tolist() == b.tolist()
+        elif isinstance(b, float) and math.isnan(b):
+            assert math.isnan(a)
+        else:
+            assert a == b, f.name
+    assert not np.shares_memory(got.covariance, nav.P)  # a copy of this cycle's
+
+
 @pytest.mark.parametrize(
     "dv,dth",
     [
