@@ -157,14 +157,20 @@ def main_truth() -> int:
 
 
 def _timed_closed_loop(spec) -> dict:
-    """The in-process loop of edl_bench.inprocess (no recording), each part timed."""
+    """The in-process loop of edl_bench.inprocess (no recording), each part timed, in all
+    and in each flight-software phase (the phase at the cycle's start)."""
     sim = cores.make_sim(spec, 0)
     radar = cores.make_radar(spec, 0)
     fsw = cores.make_fsw(spec, 0)
-    parts = dict.fromkeys(("integration", "snapshot", "radar", "fsw", "glue"), 0.0)
+    names = ("integration", "snapshot", "radar", "fsw", "glue")
+    parts = dict.fromkeys(names, 0.0)
+    phases: dict[str, list] = {}  # phase -> [cycles, snapshot, radar, fsw, integration]
     clock = time.perf_counter
     t_start = clock()
     while True:
+        ph = phases.get(fsw.seq.phase)
+        if ph is None:
+            ph = phases[fsw.seq.phase] = [0, 0.0, 0.0, 0.0, 0.0]
         t0 = clock()
         truth = sim.truth() if sim.radar_power else None
         t1 = clock()
@@ -183,9 +189,34 @@ def _timed_closed_loop(spec) -> dict:
         parts["radar"] += t2 - t1
         parts["fsw"] += t3 - t2
         parts["integration"] += t4 - t3
+        ph[0] += 1
+        ph[1] += t1 - t0
+        ph[2] += t2 - t1
+        ph[3] += t3 - t2
+        ph[4] += t4 - t3
     total = clock() - t_start
     parts["glue"] = total - sum(parts.values())
-    return {"wall_s": total, "sim_s": sim.t, "cycles": sim.cycle, "parts_s": parts}
+    by_phase = {
+        k: {
+            "cycles": v[0],
+            "per_cycle_us": {
+                "snapshot": v[1] / v[0] * 1e6,
+                "radar": v[2] / v[0] * 1e6,
+                "fsw": v[3] / v[0] * 1e6,
+                "integration": v[4] / v[0] * 1e6,
+            },
+            "share": sum(v[1:]) / total,
+        }
+        for k, v in phases.items()
+        if v[0]
+    }
+    return {
+        "wall_s": total,
+        "sim_s": sim.t,
+        "cycles": sim.cycle,
+        "parts_s": parts,
+        "by_phase": by_phase,
+    }
 
 
 def run_inprocess_bench(scenario: str = "nominal") -> dict:
@@ -209,6 +240,7 @@ def run_inprocess_bench(scenario: str = "nominal") -> dict:
         "sim_s": loop["sim_s"],
         "cycles": n,
         "per_cycle_us": {k: v / n * 1e6 for k, v in loop["parts_s"].items()},
+        "by_phase": loop["by_phase"],
         "timed_wall_s": loop["wall_s"],
         "no_recording_wall_s": plain["wall_time_s"],
         "no_recording_runs_s": [r["wall_time_s"] for r in plains],
@@ -229,6 +261,14 @@ def main_inprocess() -> int:
     )
     parts = "  ".join(f"{k} {v:.0f}" for k, v in r["per_cycle_us"].items())
     print(f"  per cycle [us], no recording: {parts}")
+    print("  by flight-software phase (us per cycle; share of the timed loop's wall time):")
+    for name, ph in r["by_phase"].items():
+        pc = ph["per_cycle_us"]
+        print(
+            f"    {name:18s} {ph['cycles']:6d} cycles  integration {pc['integration']:5.0f}  "
+            f"snapshot {pc['snapshot']:4.0f}  radar {pc['radar']:4.0f}  fsw {pc['fsw']:4.0f}"
+            f"  {ph['share']:4.0%}"
+        )
     print(
         f"  no recording: {r['no_recording_wall_s']:.2f} s wall -> "
         f"x{r['no_recording_ratio']:.0f} real time (the quicker of "
