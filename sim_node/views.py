@@ -38,13 +38,18 @@ from edl_core.names import Body, Frame, radar_beam_frame
 from edl_core.params import ListOf, ParameterError, Qty, read_yaml, validate
 from edl_core.rotation import dcm_from_quat, quat_from_dcm, quat_mul, rpy_to_dcm
 from edl_core.views import (
+    ADD,
+    ARROW,
     CYLINDER,
     DELETEALL,
     LINE_LIST,
     Color,
+    CompressedImage,
+    Duration,
     Header,
     Marker,
     MarkerArray,
+    MeshFile,
     Pose,
     Transform,
     Transforms,
@@ -221,25 +226,26 @@ class SceneViews:
         """viz/markers of one cycle (frame enu); `lines` the train's line definitions
         (their attachment points), matched to the truth's lines by name."""
         h = Header(stamp, Frame.ENU)
-        out = [Marker(h, action=DELETEALL)]
+        out = [_marker(h, action=DELETEALL)]
         bodies = {b.name: b for b in truth.bodies}
         defs = {ln.name: ln for ln in lines}
         pts, cols = [], []
+        rot: dict[str, np.ndarray] = {}  # each body's rotation, once per call
         for ln in truth.lines:
             d = defs.get(ln.name)
             a, b = bodies.get(ln.body_a), bodies.get(ln.body_b)
             if d is None or a is None or b is None:
                 continue
             col = _SLACK if ln.slack else _tension_color(ln.tension)
-            pts += [_point(a, d.point_a), _point(b, d.point_b)]
+            pts += [_point(a, d.point_a, rot), _point(b, d.point_b, rot)]
             cols += [col, col]
         out.append(
-            Marker(
+            _marker(
                 h, "lines", 0, LINE_LIST, scale=np.array([LINE_WIDTH, 0.0, 0.0]), points=pts,
                 colors=cols,
             )
         )  # fmt: skip
-        out.append(self._beams(truth, h))
+        out.append(self._beams(truth, h, rot))
         for i, b in enumerate(truth.bodies):
             out.append(self._body(b, h, i))
         return MarkerArray(out)
@@ -253,23 +259,23 @@ class SceneViews:
             dia, length = _DISPLAY.get(b.name, (0.5, 0.5))
             dia = self.aeroshell_diameter if dia is None else dia
         q = quat_mul(np.asarray(b.orientation_enu, float), _Q_Z_TO_X)
-        return Marker(
+        return _marker(
             h,
             "bodies",
             i,
             CYLINDER,
             pose=Pose(np.asarray(b.position_enu, float), q),
             scale=np.array([dia, dia, length]),
-            color=_BODY_COLORS.get(b.name, Color(0.7, 0.7, 0.9, 0.9)),
+            color=_BODY_COLORS.get(b.name, _BODY_COLOR),
         )
 
-    def _beams(self, truth: Truth, h: Header) -> Marker:
-        m = Marker(h, "radar_beams", 0, LINE_LIST, scale=np.array([BEAM_WIDTH, 0.0, 0.0]))
+    def _beams(self, truth: Truth, h: Header, rot: dict | None = None) -> Marker:
+        m = _marker(h, "radar_beams", 0, LINE_LIST, scale=np.array([BEAM_WIDTH, 0.0, 0.0]))
         c = _carrier(truth)
         if self.radar is None or c is None or not truth.radar_power:
             return m
         R = dcm_from_quat(np.asarray(c.orientation_enu, float))  # body -> ENU
-        p0 = _point(c, self.radar.position)
+        p0 = _point(c, self.radar.position, rot)
         up = p0 + np.asarray(self.env.origin_enu)  # relative to Mars' centre
         g = self.env.ground_radius
         for b in self._boresights:
@@ -281,15 +287,52 @@ class SceneViews:
         return m
 
 
+# A Marker's defaults, made once: the encoder only reads them, and nothing edits a marker's
+# pose, colour, lifetime, texture or mesh after it is built (its points and colours lists
+# are its own). Marker(h, ...) with its default factories costs ~7 us; this ~1 us.
+_POSE0 = Pose()
+_SCALE1 = np.ones(3)
+_COLOR1 = Color()
+_BODY_COLOR = Color(0.7, 0.7, 0.9, 0.9)
+_LIFETIME0 = Duration()
+_TEXTURE0 = CompressedImage()
+_MESH0 = MeshFile()
+
+
+def _marker(
+    h: Header,
+    ns: str = "",
+    mid: int = 0,
+    mtype: int = ARROW,
+    action: int = ADD,
+    pose: Pose = _POSE0,
+    scale: np.ndarray = _SCALE1,
+    color: Color = _COLOR1,
+    points: list | None = None,
+    colors: list | None = None,
+) -> Marker:
+    """Marker(h, ns, mid, mtype, action, ...) with the other fields at their defaults."""
+    return Marker(
+        h, ns, mid, mtype, action, pose, scale, color, _LIFETIME0, False,
+        [] if points is None else points, [] if colors is None else colors, "", _TEXTURE0, [],
+        "", "", _MESH0, False,
+    )  # fmt: skip
+
+
 _Q_ID = np.array([0.0, 0.0, 0.0, 1.0])
 
 
-def _point(b: BodyTruth, station: np.ndarray) -> np.ndarray:
-    """ENU position of a point given in the body's structural frame (a 3-DOF body: its CG)."""
+def _point(b: BodyTruth, station: np.ndarray, rot: dict | None = None) -> np.ndarray:
+    """ENU position of a point given in the body's structural frame (a 3-DOF body: its CG);
+    `rot` keeps each body's rotation matrix for the next point of the same body."""
     p = np.asarray(b.position_enu, float)
     if b.dof != 6:
         return p
-    R = dcm_from_quat(np.asarray(b.orientation_enu, float))
+    R = None if rot is None else rot.get(b.name)
+    if R is None:
+        R = dcm_from_quat(np.asarray(b.orientation_enu, float))
+        if rot is not None:
+            rot[b.name] = R
     return p + R @ (np.asarray(station, float) - np.asarray(b.cg_station, float))
 
 
