@@ -133,10 +133,11 @@ class Commands:
             return f"unknown pyro '{p}'"
         return None
 
-    def _burn(self) -> None:
-        """Propellant used by the engines over the cycle leaves the lander."""
+    def _burn(self) -> bool:
+        """Propellant used by the engines over the cycle leaves the lander; True if any
+        did (the lander's model rows are then rewritten)."""
         if self.propellant <= 0 or self._cmd_off or not self.engine_duty.any():
-            return
+            return False
         dm = min(self.vehicle.engines.mass_flow(self.engine_duty) * self.dt, self.propellant)
         self.propellant -= dm
         part = self.vehicle.parts["lander"]
@@ -158,3 +159,4 @@ class Commands:
         self._jn_total += self.model.jn_stat
         refresh_body(self.model, self.train, i, self.vehicle)
         self._reset_solver()
+        return True

@@ -96,6 +96,10 @@ class TruthSim(Sensing, Commands):
         self._t_fine = (-1e9, -1e9, -1e9)  # when each window last opened
         self.rk4_steps: dict[int, int] = {}  # RK4 steps taken, by number of bodies (benchmark)
         self._slack_seen = 0
+        # integration calls also probe the carrier's Mach and height for the next cycle
+        # (a scripted run reads them every cycle: sensing.probe)
+        self.probe_ahead = False
+        self._probed: tuple | None = None
         self._cand_key: tuple = ()  # (train, model) of the cached _cand (_candidates)
         self._cand = np.zeros(0, dtype=np.int64)
         self._jn_total = np.zeros(5, dtype=np.int64)  # junction counters of earlier trains
@@ -255,7 +259,8 @@ class TruthSim(Sensing, Commands):
         nb = len(self.train.bodies)
         while n > 0:
             mode, sb, sb2, pts, dist = self._stop_mode()
-            t, done, stopped, q_end, slack, r0, below = rk4_cycle(
+            pb = self._carrier_index() if self.probe_ahead else -1
+            t, done, stopped, q_end, slack, r0, below, mach, agl = rk4_cycle(
                 t,
                 self.y,
                 h,
@@ -273,6 +278,7 @@ class TruthSim(Sensing, Commands):
                 start,
                 cand,
                 self.env.ground_radius,
+                pb,
             )
             start, fresh = False, True
             n -= done
@@ -301,7 +307,11 @@ class TruthSim(Sensing, Commands):
         self._slack_seen = slack
         self.cycle += 1
         self.t = self.cycle * self.dt
-        self._burn()
+        burned = self._burn()
+        # the next cycle's probe, if the state it reads is the one the last call ended on
+        # (no located stop, no body settled, no burn refreshing the lander's model rows)
+        ok = fresh and pb >= 0 and not burned
+        self._probed = (self.cycle, self.train, mach, agl) if ok else None
         # ImuSample(cycle, t, dt, dv, dth, True) without the constructor's call
         ideal = object.__new__(ImuSample)
         ideal.__dict__.update(

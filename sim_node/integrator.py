@@ -16,6 +16,7 @@ import numpy as np
 
 from edl_core.jit import fma, njit
 
+from .aero import mach_at
 from .dynamics import Model, Work, make_work, rhs_ws
 from .junction import spring_point
 from .model import DB_QBAR, JN_MASS, JS_SLACK, N_AUX, from_flat
@@ -326,7 +327,10 @@ def _rk4_cycle_flat(
     start: bool,
     cand: np.ndarray,
     ground_radius: float,
-) -> tuple[float, int, int, float, int, float, bool]:
+    pb: int,
+    E: np.ndarray,
+    vr: np.ndarray,
+) -> tuple[float, int, int, float, int, float, bool, float, float]:
     """rk4_steps_m with what TruthSim.advance does around it in the same call (see
     rk4_cycle)."""
     if start:
@@ -353,7 +357,12 @@ def _rk4_cycle_flat(
         r = np.sqrt(fma(y[o + 2], y[o + 2], fma(y[o + 1], y[o + 1], y[o] * y[o])))
         if not r - ground_radius > 0.0:  # as ground.settle skips a body (NaN: not skipped)
             below = True
-    return t, done, stopped, q, M.jn_stat[JS_SLACK], r0, below
+    mach, agl = 0.0, np.nan
+    if pb >= 0:  # dynamics.probe of body pb at the end state
+        o = M.b_off[pb]
+        r = np.sqrt(fma(y[o + 2], y[o + 2], fma(y[o + 1], y[o + 1], y[o] * y[o])))
+        mach, agl = mach_at(y, M, pb, E, vr), r - ground_radius
+    return t, done, stopped, q, M.jn_stat[JS_SLACK], r0, below, mach, agl
 
 
 def rk4_cycle(
@@ -374,19 +383,27 @@ def rk4_cycle(
     start: bool,
     cand: np.ndarray,
     ground_radius: float,
-) -> tuple[float, int, int, float, int, float, bool]:
+    pb: int = -1,
+) -> tuple[float, int, int, float, int, float, bool, float, float]:
     """rk4_steps, and in the same compiled call what a lock-step cycle reads around it
     (one dispatch instead of several small numpy calls): with `start`, first the IMU
     accumulators (the last N_AUX entries of y) and the peak line tensions diag_l[:, 2]
     are zeroed; after the steps it returns (t, steps taken, stopped, the largest
     diag_b[:, DB_QBAR] (NaN if any is NaN), the junction's slack counter, |position of
     body 0| [m], whether the CG of any body whose state starts at an offset in `cand`
-    is not above the ground sphere of `ground_radius`: ground.settle has work to do).
+    is not above the ground sphere of `ground_radius`: ground.settle has work to do,
+    and, for pb >= 0, dynamics.probe(M, y, pb, ground_radius) at the end state: body pb's
+    Mach number and CG height, else (0, NaN)).
     Each value is the one the numpy form gives, to the last bit."""
     return _rk4_cycle_flat(
         t, y, h, n, M.fb, M.ib, M.lay, diag_b, diag_l, mode, sb, sb2, pts, dist, locate_taut,
-        yprev, start, cand, ground_radius,
+        yprev, start, cand, ground_radius, pb, _PROBE_E, _PROBE_VR,
     )  # fmt: skip
+
+
+# the probe's scratch (mach_at writes both before it reads them; nothing keeps them)
+_PROBE_E = np.empty((3, 3))
+_PROBE_VR = np.empty(3)
 
 
 @njit

@@ -110,7 +110,11 @@ class ScriptedCommander:
 
     def command_at(self, cycle: int, t: float, mach: float, agl: float) -> Command:
         """Command of the cycle from the lander carrier's Mach and height above ground."""
-        cmd = Command(cycle, t)
+        # Command(cycle, t) without the constructor's call, every field in its order
+        cmd = object.__new__(Command)
+        cmd.__dict__.update(
+            cycle=cycle, t=t, pyro=[], radar_power=False, rcs_on_time=[], engine_duty=[]
+        )
         for a in self.actions:
             if a.fired_at is None and self._holds(a, t, mach, agl):
                 a.fired_at = t

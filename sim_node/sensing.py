@@ -75,14 +75,23 @@ class Sensing:
         """(Mach, CG height above ground) of the body carrying the lander at the current
         cycle, exactly as truth() reports them, without building the whole snapshot or
         evaluating the whole right-hand side (dynamics.probe)."""
-        train = self.train
-        key = self.__dict__.get("_probe_key")
-        if key is None or key[0] is not train:  # trains are replaced, never edited
-            key = self._probe_key = (train, train.carrier_of("lander"))
-        i = key[1]
+        self.probe_ahead = True  # a caller that probes: each integration call probes ahead
+        done = self.__dict__.get("_probed")
+        if done is not None and done[0] == self.cycle and done[1] is self.train:
+            return done[2], done[3]  # taken by the cycle's integration call (TruthSim)
+        i = self._carrier_index()
         if i < 0:
             return 0.0, float("nan")
         return dyn.probe(self.model, self.y, i, self.env.ground_radius)
+
+    def _carrier_index(self) -> int:
+        """train.carrier_of("lander"), kept while the train is the same object (trains
+        are replaced, never edited)."""
+        train = self.train
+        key = self.__dict__.get("_probe_key")
+        if key is None or key[0] is not train:
+            key = self._probe_key = (train, train.carrier_of("lander"))
+        return key[1]
 
     def discrete(self) -> DiscreteSample:
         """The discrete switches at the current cycle: leg touchdown sensors close when a

@@ -17,6 +17,7 @@ from _fma_premise import bitwise
 
 from edl_bench import cores
 from edl_bench.scenario import load_scenario
+from edl_core.contract import Command
 from edl_core.rotation import norm
 
 # agl: the snapshot sums |r|^2 in its own order (np.einsum), the probe as numpy's dot
@@ -154,3 +155,18 @@ def test_snapshot_enu_state_equals_the_numpy_form():
         sim.apply(script.command_at(sim.cycle, sim.t, mach, agl_))
         sim.advance()
     assert {1, 4, 5}.issubset(sizes)
+
+
+def test_the_scripted_command_is_its_constructor_s():
+    """ScriptedCommander.command_at fills a Command without the constructor's call: every
+    field, in its order, as Command(cycle, t) then the timeline's settings give it."""
+    spec = load_scenario("scripted")
+    sim = cores.make_sim(spec, 0)
+    script = cores.make_commander(spec, sim)
+    got = script.command_at(3, 0.15, 30.0, 1.0e5)
+    want = Command(3, 0.15)
+    want.radar_power = script.radar
+    assert [f.name for f in dataclasses.fields(got)] == list(vars(got))
+    assert vars(got) == vars(want)
+    again = script.command_at(4, 0.2, 30.0, 1.0e5)
+    assert again.pyro is not got.pyro and again.engine_duty is not got.engine_duty

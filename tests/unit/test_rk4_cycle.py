@@ -1,7 +1,8 @@
 """The lock-step cycle's compiled entry point (sim_node.integrator.rk4_cycle): the figures
 it returns beside the steps are those the numpy forms give, to the last bit (the
 dynamic-pressure maximum with numpy's NaN rule, the junction's slack counter, |r| of body
-0 as edl_core.rotation.norm, and whether ground.settle has a body to put down), and it
+0 as edl_core.rotation.norm, whether ground.settle has a body to put down, and the
+carrier's probe for the next cycle as dynamics.probe gives it), and it
 steps exactly as rk4_steps after the same zeroing. Over a drop run (the parachute, its
 junction and lines) and a body pushed below the ground."""
 
@@ -10,6 +11,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 from _fma_premise import bitwise
 
 from edl_bench import cores
@@ -24,7 +26,7 @@ def _args(sim):
     return (sim.model, sim.diag_b, sim.diag_l, STOP_NONE, -1, -1, np.zeros((1, 3)), 0.0)
 
 
-def _both(sim, cand, ground, h=1e-3, n=5):
+def _both(sim, cand, ground, h=1e-3, n=5, pb=-1):
     """(rk4_cycle's return and state, rk4_steps's after the numpy zeroing) from sim."""
     y1, y2 = sim.y.copy(), sim.y.copy()
     db1, db2 = sim.diag_b.copy(), sim.diag_b.copy()
@@ -34,7 +36,7 @@ def _both(sim, cand, ground, h=1e-3, n=5):
     M = sim.model
     stat = M.jn_stat.copy()
     a = (STOP_NONE, -1, -1, np.zeros((1, 3)), 0.0, True)
-    r1 = rk4_cycle(0.0, y1, h, n, M, db1, dl1, *a, np.zeros_like(y1), True, cand, ground)
+    r1 = rk4_cycle(0.0, y1, h, n, M, db1, dl1, *a, np.zeros_like(y1), True, cand, ground, pb)
     got_stat = M.jn_stat.copy()
     M.jn_stat[:] = stat
     y2[-dyn.N_AUX :] = 0.0
@@ -52,8 +54,9 @@ def test_rk4_cycle_steps_as_rk4_steps_and_returns_the_numpy_figures():
         sim.advance()
     ground = sim.env.ground_radius
     cand = np.array([int(o) for o in sim.model.b_off], dtype=np.int64)
-    r1, s1, r2, s2 = _both(sim, cand, ground)
-    t, done, stopped, q, slack, r0, below = r1
+    pb = sim.train.carrier_of("lander")
+    r1, s1, r2, s2 = _both(sim, cand, ground, pb=pb)
+    t, done, stopped, q, slack, r0, below, mach, agl = r1
     assert (t, done, stopped) == r2
     for a, b in zip(s1, s2, strict=True):
         assert a.tobytes() == b.tobytes()
@@ -63,13 +66,16 @@ def test_rk4_cycle_steps_as_rk4_steps_and_returns_the_numpy_figures():
     assert slack == int(sim.model.jn_stat[dyn.JS_SLACK])
     assert r0 == norm(y[0:3])
     assert below is False  # a drop at altitude: nothing is on the ground
+    # the probe ahead: dynamics.probe of the carrier at the end state, to the last bit
+    assert (mach, agl) == dyn.probe(sim.model, y, pb, ground) and mach > 0.0
+    assert _both(sim, cand, ground)[0][7:] == (0.0, pytest.approx(math.nan, nan_ok=True))
     # one body's CG exactly on the ground sphere counts (ground.settle does not skip it)
     o = int(cand[-1])
     scale = ground / norm(y[o : o + 3])
     sim.y[o : o + 3] = y[o : o + 3] * scale
-    *_, below = _both(sim, cand[-1:], norm(sim.y[o : o + 3]) + 50.0)[0]
+    below = _both(sim, cand[-1:], norm(sim.y[o : o + 3]) + 50.0)[0][6]
     assert below is True
-    *_, below = _both(sim, np.zeros(0, dtype=np.int64), 0.0)[0]
+    below = _both(sim, np.zeros(0, dtype=np.int64), 0.0)[0][6]
     assert below is False
 
 
