@@ -40,6 +40,10 @@ from . import convert, executors
 from .bag.writer import QosSpec
 from .topics import Topic, by_name
 
+# The recorder's progress topic, relative to the bench's namespace (the recorder node
+# publishes it as ~/progress: edl_ros.recorder)
+RECORDER_PROGRESS = "recorder/progress"
+
 _TYPES = {
     bool: ParameterType.PARAMETER_BOOL,
     int: ParameterType.PARAMETER_INTEGER,
@@ -183,6 +187,18 @@ class EdlNode(Node):
             on(convert.decode(t.type, data))
 
         return self.create_subscription(msg_class(t.type), t.name, cb, qos(t.qos), raw=True)
+
+    def recorder_progress(self, on: Callable[[int], None]):
+        """Subscribe to the recorder's progress (edl_ros.recorder, run with
+        --progress-topic: how many messages of that topic it has taken, on
+        recorder/progress); `on` gets the count."""
+        from std_msgs.msg import UInt64
+
+        def cb(msg: Any) -> None:
+            on(int(msg.data))
+
+        qos_rel = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        return self.create_subscription(UInt64, RECORDER_PROGRESS, cb, qos_rel)
 
     def input_raw(self, name: str, on: Callable[[bytes], None]):
         t = by_name(name)

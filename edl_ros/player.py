@@ -60,16 +60,10 @@ class Player(EdlNode):
         self.t_progress = time.monotonic()
         self.s_cmd = self.input("fsw/command", self._on_cmd)
         self.recorded = 0
-        self.s_rec = None
-        if args.recorder_lag:
-            from rclpy.qos import QoSProfile, ReliabilityPolicy
-            from std_msgs.msg import UInt64
+        self.s_rec = self.recorder_progress(self._on_rec) if args.recorder_lag else None
 
-            qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-            self.s_rec = self.create_subscription(UInt64, "recorder/progress", self._on_rec, qos)
-
-    def _on_rec(self, msg) -> None:
-        self.recorded = max(self.recorded, int(msg.data))
+    def _on_rec(self, n: int) -> None:
+        self.recorded = max(self.recorded, n)
         self.t_progress = time.monotonic()
 
     def _on_cmd(self, cmd: Command) -> None:

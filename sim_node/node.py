@@ -117,13 +117,7 @@ class SimNode(EdlNode):
         if not 0 <= self.recorder_lag < 1000:
             raise ValueError(f"recorder_lag {self.recorder_lag}: 0..999 (writers keep 1000)")
         self.n_published = self.recorded = 0
-        self.s_rec = None
-        if self.recorder_lag:
-            from rclpy.qos import QoSProfile, ReliabilityPolicy
-            from std_msgs.msg import UInt64
-
-            qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-            self.s_rec = self.create_subscription(UInt64, "recorder/progress", self._on_rec, qos)
+        self.s_rec = self.recorder_progress(self._on_rec) if self.recorder_lag else None
         self.result = {"finish_reason": "interrupted"}
         rig = getattr(self, "checkpoint_manifest", {}).get("rig", {})
         self._touchdown_sent = bool(rig.get("touchdown_sent", False))
@@ -134,8 +128,8 @@ class SimNode(EdlNode):
     def _on_cmd(self, cmd: Command) -> None:
         self.commands[int(cmd.cycle)] = cmd
 
-    def _on_rec(self, msg) -> None:
-        self.recorded = max(self.recorded, int(msg.data))
+    def _on_rec(self, n: int) -> None:
+        self.recorded = max(self.recorded, n)
 
     def _wait_recorder(self) -> bool:
         """Spin until the recorder is at most recorder_lag truth messages behind; False if
