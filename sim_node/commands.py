@@ -144,18 +144,14 @@ class Commands:
         scale = (part.mass - dm) / part.mass
         part.mass -= dm
         part.J = part.J * scale  # propellant spread like the dry mass (estimate)
-        train0 = self.train
-        i = train0.carrier_of("lander")
-        old = train0.bodies[i]
+        i = self.train.carrier_of("lander")
+        old = self.train.bodies[i]
         aero = "lander" if old.parts == ("lander",) else "backshell_lander"
         bodies = list(self.train.bodies)
         bodies[i] = self.vehicle.capsule_body(old.name, old.parts, aero)
         # The same model as a repack of the train would give (the state vector is
         # unchanged), written in place: only the lander's rows change (assembly.refresh_body).
-        key = getattr(self, "_cand_key", ())
         self.train = replace(self.train, bodies=bodies)
-        if key and key[0] is train0 and key[1] is self.model:  # names and layout kept
-            self._cand_key = (self.train, self.model)
         self._jn_total += self.model.jn_stat
         refresh_body(self.model, self.train, i, self.vehicle)
         self._reset_solver()

@@ -33,7 +33,8 @@ cycle period and its jitter, and the sensor-to-command latency, and publishes th
 Parameters: the truth core's inputs (sim_node.inputs: files.<role>, cycle, max_time,
 substeps_*, locate_taut, parachute_model), the common ones (edl_ros.node), stall_timeout
 [s], result_file (JSON with the finish reason and timing, for the launcher), command_topic
-(fsw/command, or fault/command behind fault_node in a run with a fault plan).
+(fsw/command, or fault/command behind fault_node in a run with a fault plan),
+recorder_lag (lock-step: truth/state messages the recorder may be behind; 0: no wait).
 """
 
 from __future__ import annotations
@@ -176,6 +177,14 @@ class SimNode(EdlNode):
             self.spin_once(timeout_sec=0.05)
         return self.commands.pop(k)
 
+    def _stalled(self, why: str) -> int:
+        """The lock-step cannot go on: log it, publish FAILED naming why, exit code 3."""
+        self.get_logger().error(why)
+        self._status(Status.FAILED, why)
+        self.result = {"finish_reason": "stalled", "detail": why}
+        self._linger()
+        return 3
+
     def clock_readers(self, n: int) -> int:
         """Readers /clock waits for: the n - 1 that are not nodes of the loop (the
         recorder), and every node on sim time, this one included (rclpy's time source
@@ -221,16 +230,11 @@ class SimNode(EdlNode):
         while True:
             self._publish_cycle()
             if self.recorder_lag and not self._wait_recorder():
-                why = (
+                return self._stalled(
                     f"lock-step stalled: the recorder took no truth/state for "
                     f"{self.stall_timeout:.1f} s while {self.n_published - self.recorded} "
                     f"behind (allowed: {self.recorder_lag})"
                 )
-                self.get_logger().error(why)
-                self._status(Status.FAILED, why)
-                self.result = {"finish_reason": "stalled", "detail": why}
-                self._linger()
-                return 3
             if self.script is not None:
                 mach, agl = sim.probe()
                 cmd = self.script.command_at(sim.cycle, sim.t, mach, agl)
@@ -238,15 +242,10 @@ class SimNode(EdlNode):
             else:
                 cmd = self._wait_command(sim.cycle)
             if cmd is None:
-                why = (
+                return self._stalled(
                     f"lock-step stalled: no {self.command_topic} for cycle {sim.cycle} within "
                     f"{self.stall_timeout:.1f} s (fsw_node or radar_node not answering)"
                 )
-                self.get_logger().error(why)
-                self._status(Status.FAILED, why)
-                self.result = {"finish_reason": "stalled", "detail": why}
-                self._linger()
-                return 3
             if sim.finished:
                 break
             sim.apply(cmd)

@@ -34,6 +34,23 @@ def test_speed_of_sound_equals_np_interp(fsw):
     assert math.isnan(s(math.nan))
 
 
+def _same_fields(got, want, owned=()) -> None:
+    """`got` (filled without its constructor) has `want`'s fields, in their order, with
+    equal values of the same types (NaN for NaN); no array of it shares memory with
+    `owned`."""
+    assert [f.name for f in dataclasses.fields(got)] == list(vars(got))
+    for f in dataclasses.fields(want):
+        a, b = getattr(got, f.name), getattr(want, f.name)
+        assert type(a) is type(b), f.name
+        if isinstance(b, np.ndarray):
+            assert a.tolist() == b.tolist()
+            assert not any(np.shares_memory(a, x) for x in owned), f.name
+        elif isinstance(b, float) and math.isnan(b):
+            assert math.isnan(a)
+        else:
+            assert a == b, f.name
+
+
 def test_navigation_state_equals_the_constructors(fsw):
     nav = fsw.nav
     got = nav.state(7)
@@ -58,18 +75,8 @@ def test_navigation_state_equals_the_constructors(fsw):
         velocity_sigma=math.sqrt(max(float(o[7]), 0.0)),
         radar_age=math.inf if nav.t_radar is None else nav.t - nav.t_radar,
     )
-    assert [f.name for f in dataclasses.fields(got)] == list(vars(got))
-    for f in dataclasses.fields(want):
-        a, b = getattr(got, f.name), getattr(want, f.name)
-        assert type(a) is type(b), f.name
-        if isinstance(b, np.ndarray):
-            assert a.tolist() == b.tolist()
-            owned = (nav.r, nav.v, nav.q, nav.w_body, nav.f_body, nav._out)
-            assert not any(np.shares_memory(a, x) for x in owned), f.name  # copies
-        elif isinstance(b, float) and math.isnan(b):
-            assert math.isnan(a)
-        else:
-            assert a == b, f.name
+    owned = (nav.r, nav.v, nav.q, nav.w_body, nav.f_body, nav._out)
+    _same_fields(got, want, owned)  # the arrays copies, not the navigator's own
 
 
 def test_navigation_solution_equals_the_constructors(fsw):
@@ -104,16 +111,7 @@ def test_navigation_solution_equals_the_constructors(fsw):
         radar_reopened=upd.reopened,
         mass=float(state.mass),
     )
-    assert [f.name for f in dataclasses.fields(got)] == list(vars(got))
-    for f in dataclasses.fields(want):
-        a, b = getattr(got, f.name), getattr(want, f.name)
-        assert type(a) is type(b), f.name
-        if isinstance(b, np.ndarray):
-            assert a.tolist() == b.tolist()
-        elif isinstance(b, float) and math.isnan(b):
-            assert math.isnan(a)
-        else:
-            assert a == b, f.name
+    _same_fields(got, want)
     assert not np.shares_memory(got.covariance, nav.P)  # a copy of this cycle's
 
 
