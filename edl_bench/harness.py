@@ -36,6 +36,8 @@ from edl_ros.topics import NAMESPACE, Topic
 
 DOMAIN_LOCK_DIR = Path(tempfile.gettempdir()) / "edl-bench-domains"
 BIN = Path(sys.executable).parent
+WATCH_S = 0.05  # [s] wall time between the harness's rounds over its processes
+WATCH_FAULT_S = 0.005  # [s] the same with process faults to act on (a cycle at x3 is 17 ms)
 
 
 class BenchError(RuntimeError):
@@ -229,7 +231,8 @@ class Harness:
     def kill(self, name: str) -> None:
         """A process fault: SIGKILL the process (its death is then no error of the run)."""
         p = self.procs.pop(name)
-        self.sample_shm()
+        if p.poll() is None:
+            self._shm |= shm.held(p.pid)  # its segments, for the clean-up: only its own
         p.stop(signal.SIGKILL, timeout=5.0)
         self.killed.append(p)
 
@@ -262,8 +265,10 @@ class Harness:
     def watch(self, main: str, limit_s: float, poll=None) -> None:
         """Until `main` exits 0: raise BenchError if any process exits non-zero first (or
         `main` does, or the time limit passes); `poll()` is called on every round (the
-        process faults act there)."""
+        process faults act there: the rounds are then WATCH_FAULT_S apart, not WATCH_S,
+        since the round is most of the delay from a fault's onset to the kill)."""
         t0 = time.monotonic()
+        period = WATCH_S if poll is None else WATCH_FAULT_S
         while True:
             self.sample_shm(period_s=1.0)
             if poll is not None:
@@ -277,7 +282,7 @@ class Harness:
                 return
             if time.monotonic() - t0 > limit_s:
                 raise BenchError(f"{main} did not finish within {limit_s:.0f} s")
-            time.sleep(0.05)
+            time.sleep(period)
 
     def wait_exit(self, names: Iterable[str], timeout: float = 10.0) -> None:
         """After the main process finished: the others exit on their own (0) in time."""

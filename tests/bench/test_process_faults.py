@@ -24,6 +24,7 @@ pytestmark = pytest.mark.realtime  # timing on a quiet machine (Makefile)
 RATE = 3.0  # sim s per wall s: a restart's start-up (2-4 s of wall time) then costs 6-12 s
 PLAN = "drop_radar_node_restart"
 KILL_T, DOWN_S, DT = 40.0, 5.0, 0.05  # the plan's onset and duration [s], the cycle
+KILL_LAG_S = 0.1  # [s] wall time from the onset's cycle to the radar's death (6 cycles at x3)
 
 
 def _cycles(bag, name: str) -> list[int]:
@@ -58,7 +59,12 @@ def test_the_radar_is_gone_while_killed_and_measures_again(restarted):
     gaps = [(a, b) for a, b in zip(ks, ks[1:], strict=False) if b - a > 5]
     assert len(gaps) == 1, gaps
     first_missing, back = gaps[0][0] + 1, gaps[0][1]
-    assert abs(first_missing - KILL_T / DT) <= 3  # killed at the onset (a cycle or two of queue)
+    onset = round(KILL_T / DT)
+    # not before the onset (the watcher acts on the onset's own cycle; one cycle of slack
+    # for a radar a cycle behind its input); after it, within KILL_LAG_S of wall time: the
+    # watcher's DDS hop and file line, the harness's 5 ms round (harness.WATCH_FAULT_S) and
+    # the kill on a loaded 2-core machine. Measured: 800-801, also with both cores busy.
+    assert onset - 1 <= first_missing <= onset + KILL_LAG_S * RATE / DT, first_missing
     assert back - first_missing >= DOWN_S / DT  # down for the plan's duration at least
     assert (restarted / "logs/radar_node.restart1.log").read_text().count("running") >= 1
 
@@ -124,7 +130,8 @@ def test_no_command_comes_while_the_flight_computer_is_down(fsw_restarted):
     gaps = [(a, b) for a, b in zip(ks, ks[1:], strict=False) if b - a >= FSW_DOWN_S / DT]
     assert len(gaps) == 1, gaps
     first_missing, back = gaps[0][0] + 1, gaps[0][1]
-    assert abs(first_missing - FSW_KILL_T / DT) <= 3
+    onset = round(FSW_KILL_T / DT)  # the same budget as the radar's kill's
+    assert onset - 1 <= first_missing <= onset + KILL_LAG_S * RATE / DT, first_missing
     assert back - first_missing >= FSW_DOWN_S / DT
     # the restarted core's first frame names the record it resumed from and the gap
     t = by_name("fsw/events")
