@@ -134,6 +134,11 @@ class LiveView:
                     if not self._closed:
                         ch.log(data, log_time=t)
 
+    def subscribed_topics(self) -> set[str]:
+        """The topics a client has subscribed to so far."""
+        with self._lock:
+            return set(self._subscribed_topics)
+
     def wait_for_client(self, timeout_s: float) -> bool:
         """Block until a client subscribed (True) and its subscriptions settled (every
         channel subscribed and in force, or _PARTIAL_QUIET without a new subscription), or

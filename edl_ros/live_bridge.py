@@ -37,6 +37,7 @@ class LiveBridge(Node):
         for t in TOPICS:
             view.add_topic(t.full, t.type, latched=t.qos.durability == "transient_local")
         self.subs = []
+        self.counts: dict[str, int] = dict.fromkeys((t.full for t in TOPICS), 0)  # from DDS
 
     def subscribe(self) -> None:
         for t in TOPICS:
@@ -53,6 +54,7 @@ class LiveBridge(Node):
 
     def _cb(self, topic: str, msg_type: str):
         def cb(data: bytes) -> None:
+            self.counts[topic] += 1
             if topic == "/clock":
                 self.times.on_clock(stamp_from_cdr(data))
             t = self.times.log_time(topic, msg_type, data)
@@ -77,6 +79,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"live_bridge: waiting up to {args.wait:g} s for a client", flush=True)
             seen = view.wait_for_client(args.wait)
             print(f"live_bridge: {'client connected' if seen else 'no client; going on'}")
+            subscribed = view.subscribed_topics()
+            missing = sorted(t.full for t in TOPICS if t.full not in subscribed)
+            print(f"live_bridge: the client took {len(subscribed)} channels; not {missing}")
         node.subscribe()
         if args.ready_file:
             Path(args.ready_file).write_text(view.url + "\n")
@@ -90,6 +95,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         pass
     finally:
         print(f"live_bridge: {view.messages} messages served", flush=True)
+        print(f"live_bridge: received from DDS per topic: {node.counts}", flush=True)
         view.close()
         node.destroy_node()
         rclpy.try_shutdown()

@@ -60,7 +60,16 @@ def run_live(tmp_path: Path, mode: str) -> tuple[dict, Path]:
 def check_live(got: dict, bag: Path) -> None:
     recorded = payloads(bag)
     received = {t: [d for _, d in v] for t, v in got["messages"].items()}
-    assert set(received) == set(recorded)
+    if set(received) != set(recorded):  # name what is missing, with the bridge's own account
+        log = bag / "logs" / "live_bridge.log"
+        tail = log.read_text()[-3000:] if log.is_file() else "(no bridge log: in process)"
+        counts = {t: (len(received.get(t, ())), len(v)) for t, v in recorded.items()}
+        raise AssertionError(
+            f"topics recorded but not received: {sorted(set(recorded) - set(received))}; "
+            f"received but not recorded: {sorted(set(received) - set(recorded))}; "
+            f"(received, recorded) per topic: {counts}; channels advertised: "
+            f"{sorted(got['channels'].values())}\n  live_bridge log tail:\n{tail}"
+        )
     for topic, data in recorded.items():
         assert received[topic] == data, topic  # every message, in order, the same bytes
     assert got["schemas"]["/tf"] == ("tf2_msgs/msg/TFMessage", "cdr")
