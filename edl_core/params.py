@@ -27,7 +27,9 @@ project, so every core may use it.
 from __future__ import annotations
 
 import copy
+import hashlib
 import math
+import pickle
 import re
 from collections.abc import Mapping
 from contextlib import contextmanager
@@ -336,14 +338,28 @@ _EDITS: ContextVar[Mapping[Path, Mapping[str, Any]] | None] = ContextVar(
 )
 
 
+# Parsed files by the digest of their bytes, pickled: a study's or a Monte Carlo's cases
+# read the same files again and again (about 0.3 s of parsing a case), and the bytes, not a
+# timestamp, say whether a file is the one parsed before. Each caller gets its own copy.
+_PARSED: dict[bytes, bytes] = {}
+_PARSED_MAX = 256  # documents kept (the whole config/ tree is about 60)
+
+
 def _read_raw(p: Path) -> Any:
     if not p.is_file():
         raise ParameterError(p, ["file not found"])
-    try:
-        with p.open() as f:
-            return yaml.load(f, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
-    except yaml.YAMLError as exc:
-        raise ParameterError(p, [f"not valid YAML: {exc}"]) from exc
+    data = p.read_bytes()
+    key = hashlib.blake2b(data, digest_size=20).digest()
+    blob = _PARSED.get(key)
+    if blob is None:
+        try:
+            doc = yaml.load(data, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
+        except yaml.YAMLError as exc:
+            raise ParameterError(p, [f"not valid YAML: {exc}"]) from exc
+        if len(_PARSED) >= _PARSED_MAX:
+            _PARSED.clear()
+        _PARSED[key] = blob = pickle.dumps(doc, protocol=pickle.HIGHEST_PROTOCOL)
+    return pickle.loads(blob)  # noqa: S301 - our own pickle of a document parsed here
 
 
 def read_yaml(path: str | Path) -> Any:
@@ -351,14 +367,17 @@ def read_yaml(path: str | Path) -> Any:
     p = Path(path)
     raw = _read_raw(p)
     edits = (_EDITS.get() or {}).get(p.resolve())
-    return apply_edits(raw, edits, p) if edits else raw
+    return _edit_in_place(raw, edits, p) if edits else raw  # raw is this call's own copy
 
 
 def apply_edits(raw: Any, edits: Mapping[str, Any], path: str | Path) -> Any:
     """`raw` with each dotted key replaced: a physical quantity's mapping is merged (the
     edit gives `value` and `source`, and may give `unit`), anything else is replaced. The
     key must exist in the file: an edit never adds a parameter the model does not read."""
-    out = copy.deepcopy(raw)
+    return _edit_in_place(copy.deepcopy(raw), edits, path)
+
+
+def _edit_in_place(out: Any, edits: Mapping[str, Any], path: str | Path) -> Any:
     problems = []
     for dotted, node in edits.items():
         keys = str(dotted).split(".")

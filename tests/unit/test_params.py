@@ -104,3 +104,25 @@ def test_every_shipped_parameter_file_is_valid():
     assert "drop" in names
     for n in names:
         _validate(n, 0)
+
+
+def test_a_file_rewritten_in_place_is_read_again_and_each_reader_gets_its_own_copy(tmp_path):
+    """The parsed-file cache (edl_core.params._read_raw) is keyed on the file's bytes: a
+    rewrite of the same length within the file system's timestamp tick is still seen, and
+    a caller that mutates what it read cannot change the next caller's document."""
+    from edl_core.params import edited, read_yaml
+
+    p = _write(tmp_path, "a: {value: 1.0, unit: m, source: 'E: x'}\nb: [1, 2]\n")
+    first = read_yaml(p)
+    first["b"].append(3)
+    first["a"]["value"] = -1.0
+    again = read_yaml(p)
+    assert again == {"a": {"value": 1.0, "unit": "m", "source": "E: x"}, "b": [1, 2]}
+    p.write_text("a: {value: 2.0, unit: m, source: 'E: x'}\nb: [1, 2]\n")  # same size
+    assert read_yaml(p)["a"]["value"] == 2.0
+    with edited({p: {"a": {"value": 5.0, "source": "E: edit"}}}):
+        assert read_yaml(p)["a"] == {"value": 5.0, "unit": "m", "source": "E: edit"}
+    assert read_yaml(p)["a"]["value"] == 2.0  # the edit changed no cached document
+    p.write_text("a: [1,\n")
+    with pytest.raises(ParameterError, match="not valid YAML"):
+        read_yaml(p)
