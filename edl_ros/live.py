@@ -10,10 +10,12 @@ bags), so Foxglove decodes the messages as it decodes a bag, and the shipped lay
 phase, events, status) are sent again to a client that subscribes late: without
 /tf_static a late client would have no fixed frames. The server tells of a subscription
 before it takes effect, so the repeat goes out a moment later, from a helper thread, and
-`wait_for_client` returns once the client's subscriptions have settled.
+`wait_for_client` returns once the client's subscriptions have settled. The server opens
+only once every topic is added (`start`, or the first `wait_for_client` or `log`).
 
     live = LiveView(8765)                  # ws://127.0.0.1:8765, subprotocol foxglove.sdk.v1
     live.add_topic("/edl/truth/state", "edl_msgs/msg/MultiBodyState", latched=False)
+    live.start()                           # optional: open it now (else at the first use)
     live.wait_for_client(30.0)             # optional: hold the start until Foxglove is there
     live.log("/edl/truth/state", cdr, log_time_ns)
     live.close()
@@ -72,24 +74,42 @@ class LiveView:
         self._closed = False
         self.messages = 0
         threading.Thread(target=self._resend, name="live-latched", daemon=True).start()
-        self.server = foxglove.start_server(
-            name=name,
-            host=host,
-            port=port,
-            capabilities=[Capability.Time],
-            server_listener=_Listener(self),
-            supported_encodings=["cdr"],
-        )
+        self._server_args = {
+            "name": name,
+            "host": host,
+            "port": port,
+            "capabilities": [Capability.Time],
+            "server_listener": _Listener(self),
+            "supported_encodings": ["cdr"],
+        }
+        self.server = None  # started by start(), once every topic is added
+
+    def start(self) -> None:
+        """Open the server (idempotent; wait_for_client and log call it). Every topic is
+        added before: foxglove-sdk (0.30.3) races a channel created while a client is
+        connected, which may then be told the channel's id before the server knows it
+        ("attempted to subscribe to unknown channel"). That client never gets the
+        channel's messages: the live tests lost /clock and the markers so, under load."""
+        if self.server is None:
+            self.server = foxglove.start_server(**self._server_args)
 
     @property
     def port(self) -> int:
-        return int(self.server.port)
+        """The server's port (the one asked for until it starts; a port of 0 starts it)."""
+        if self.server is None and self._server_args["port"] == 0:
+            self.start()
+        return int(self.server.port if self.server is not None else self._server_args["port"])
 
     @property
     def url(self) -> str:
         return f"ws://127.0.0.1:{self.port}"
 
     def add_topic(self, topic: str, msg_type: str, latched: bool = False) -> None:
+        if self.server is not None:
+            raise RuntimeError(
+                f"live view: topic {topic} added after the server started (add every topic "
+                "first: a channel created while a client is connected may never reach it)"
+            )
         full = normalize_type(msg_type)
         schema = Schema(name=full, encoding="ros2msg", data=message_definition(full).encode())
         self._channels[topic] = Channel(topic, schema=schema, message_encoding="cdr")
@@ -97,6 +117,8 @@ class LiveView:
             self._latched_topics.add(topic)
 
     def log(self, topic: str, data: bytes, log_time_ns: int) -> None:
+        if self.server is None:
+            self.start()
         ch = self._channels.get(topic)
         if ch is None:
             return
@@ -143,6 +165,7 @@ class LiveView:
         """Block until a client subscribed (True) and its subscriptions settled (every
         channel subscribed and in force, or _PARTIAL_QUIET without a new subscription), or
         until the timeout (False)."""
+        self.start()
         end = time.monotonic() + timeout_s
         if not self.client_seen.wait(timeout_s):
             return False
@@ -163,4 +186,5 @@ class LiveView:
         self._wake.set()
         for ch in self._channels.values():
             ch.close()
-        self.server.stop()
+        if self.server is not None:
+            self.server.stop()

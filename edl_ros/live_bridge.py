@@ -73,6 +73,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     rclpy.init(args=argv)
     view = LiveView(args.port)
     node = LiveBridge(view)
+    view.start()  # with every topic added (edl_ros.live.LiveView.start)
     try:
         print(f"live_bridge: Foxglove live view on {view.url}", flush=True)
         if args.wait > 0:
