@@ -24,6 +24,7 @@ cases per hour (mc).
 from __future__ import annotations
 
 import json
+import math
 import os
 import subprocess
 import sys
@@ -361,7 +362,19 @@ def run_mc_bench(scenario: str = "nominal", cases: int = 4, workers=(1, 2)) -> d
                     log=lambda *a: None,
                 )
                 wall = time.perf_counter() - t0
-        out["runs"][w] = {"wall_s": wall, "cases_per_hour": 3600.0 * cases / wall, **res}
+                from edl_bench.mc_store import read_rows
+
+                case_s = sorted(float(r["wall_time_s"]) for r in read_rows(Path(tmp) / "mc"))
+        out["runs"][w] = {
+            "wall_s": wall,
+            "cases_per_hour": 3600.0 * cases / wall,
+            # each case's own time (a worker's, set-up to row): the campaign's overhead
+            # (config copy, scheduling, rows, merge) is the rest of the wall time
+            "case_s": case_s,
+            "case_median_s": float(np.median(case_s)) if case_s else math.nan,
+            "overhead_s": wall - sum(case_s) / w,
+            **res,
+        }
     if 1 in out["runs"]:
         base = out["runs"][1]["cases_per_hour"]
         for w, r in out["runs"].items():
@@ -381,6 +394,11 @@ def main_mc(scenario: str = "nominal", cases: int = 4) -> int:
             f"scaling efficiency {x.get('scaling_efficiency', float('nan')):.2f} "
             f"({x['ok']} ok, {x['violated']} violated, {x['incomplete']} incomplete, "
             f"{x['failed']} failed)"
+        )
+        print(
+            f"    each case {x['case_median_s']:.2f} s median on its worker "
+            f"({min(x['case_s'], default=math.nan):.2f}-{max(x['case_s'], default=math.nan):.2f}"
+            f" s); the campaign's own overhead {x['overhead_s']:.1f} s of the wall time"
         )
     best = max(x["cases_per_hour"] for x in r["runs"].values())
     print(f"{best:.0f}")

@@ -20,3 +20,18 @@ def test_the_per_phase_breakdown_covers_every_cycle_once():
     parts = r["parts_s"]
     assert total == pytest.approx(sum(v for k, v in parts.items() if k != "glue"), rel=1e-9)
     assert 0.0 < sum(p["share"] for p in ph.values()) <= 1.0
+
+
+def test_the_monte_carlo_benchmark_accounts_for_its_wall_time():
+    """`edl benchmark mc`'s figures on two small cases with one worker: each case's own
+    time is in its row, the rate is cases over the wall time, and the campaign's overhead
+    is what the cases leave of it (never negative: the cases ran inside the wall time)."""
+    from edl_bench.benchmark import run_mc_bench
+
+    r = run_mc_bench("deploy_short", cases=2, workers=(1,))["runs"][1]
+    assert r["ok"] + r["violated"] + r["incomplete"] == 2 and r["failed"] == 0
+    assert len(r["case_s"]) == 2 and all(0.0 < s < r["wall_s"] for s in r["case_s"])
+    assert r["cases_per_hour"] == pytest.approx(3600.0 * 2 / r["wall_s"])
+    assert r["overhead_s"] == pytest.approx(r["wall_s"] - sum(r["case_s"]))
+    assert r["overhead_s"] > 0.0
+    assert r["scaling_efficiency"] == pytest.approx(1.0)
