@@ -118,7 +118,10 @@ def dask_client(workers: int, scheduler: str | None):
         with Client(scheduler) as client:
             yield client
         return
+    import dask
+
     with (
+        dask.config.set(QUIET_WORKERS),  # the worker processes take the config at spawn
         LocalCluster(
             n_workers=workers,
             threads_per_worker=1,
@@ -129,6 +132,22 @@ def dask_client(workers: int, scheduler: str | None):
         Client(cluster) as client,
     ):
         yield client
+
+
+# A local cluster's workers without the dashboard's periodic work. A case is one long task
+# of Python on one core; a worker's event loop, woken every 10-500 ms by the statistical
+# profiler, the blocked-loop tick, the system and the memory monitors, took the GIL from it
+# often enough that the same case flew 1.23-1.38 times as long in a default worker as in a
+# plain process, and 1.05-1.12 times with these (paired, case 1 of seed 1, five pairs
+# each). Nothing here reads those figures; the memory limit is still enforced, checked
+# every 2 s instead of 0.1 s (a case holds a few hundred MB).
+QUIET_WORKERS = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.tick.limit": "30s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "2s",
+}
 
 
 class _Bar:
