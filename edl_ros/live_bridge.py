@@ -88,7 +88,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             Path(args.ready_file).write_text(view.url + "\n")
         # The global executor (not edl_ros.executors): with its own executor, of either
         # kind, the bridge served no /clock message in tests/bench/test_live_bench.py
-        # while the recorder beside it recorded them all; not yet understood. The
+        # while the recorder beside it recorded them all; not yet understood (it may have
+        # been the channel race that LiveView.start now avoids: not tried again). The
         # bridge runs only with --live and is outside the lock-step loop.
         while rclpy.ok():
             rclpy.spin_once(node, timeout_sec=0.1)
