@@ -63,11 +63,12 @@ class LiveView:
 
     def __init__(self, port: int = DEFAULT_PORT, host: str = "127.0.0.1", name: str = "edl-bench"):
         self._channels: dict[str, Channel] = {}
-        self._latched: dict[str, list[tuple[bytes, int]]] = defaultdict(list)
+        # latched messages kept per topic: (cdr, log time [ns], when logged [monotonic s])
+        self._latched: dict[str, list[tuple[bytes, int, float]]] = defaultdict(list)
         self._latched_topics: set[str] = set()
         self._lock = threading.Lock()
         self.client_seen = threading.Event()
-        self._pending: list[str] = []
+        self._pending: list[tuple[str, float]] = []  # (topic, when it was subscribed)
         self._wake = threading.Event()
         self._last_subscribe = 0.0
         self._subscribed_topics: set[str] = set()
@@ -126,7 +127,7 @@ class LiveView:
         if topic in self._latched_topics:
             with self._lock:
                 kept = self._latched[topic]
-                kept.append((data, int(log_time_ns)))
+                kept.append((data, int(log_time_ns), time.monotonic()))
                 del kept[:-_KEEP]
         ch.log(data, log_time=int(log_time_ns))
         self.messages += 1
@@ -135,21 +136,28 @@ class LiveView:
 
     def _subscribed(self, topic: str) -> None:
         with self._lock:
-            self._pending.append(topic)
+            now = time.monotonic()
+            self._pending.append((topic, now))
             self._subscribed_topics.add(topic)
-            self._last_subscribe = time.monotonic()
+            self._last_subscribe = now
         self.client_seen.set()
         self._wake.set()
 
     def _resend(self) -> None:
-        """Repeat the latched messages of newly subscribed topics, once in force."""
+        """Repeat the latched messages of newly subscribed topics, once in force: those
+        logged before the subscription was surely in force (_SETTLE after it was told),
+        which it may have missed. Later ones reached it: they are not repeated, however
+        late this thread runs on a loaded machine."""
         while not self._closed:
             self._wake.wait()
             self._wake.clear()
             time.sleep(_SETTLE)
             with self._lock:
-                topics, self._pending = self._pending, []
-                again = [(t, list(self._latched.get(t, ()))) for t in dict.fromkeys(topics)]
+                subs, self._pending = self._pending, []
+                again = [
+                    (t, [(d, ns) for d, ns, at in self._latched.get(t, ()) if at < t0 + _SETTLE])
+                    for t, t0 in subs
+                ]
             for topic, kept in again:  # to every subscriber: a repeat of latched data is harmless
                 ch = self._channels.get(topic)
                 for data, t in kept:
