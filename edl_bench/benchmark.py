@@ -344,6 +344,7 @@ def run_mc_bench(scenario: str = "nominal", cases: int = 4, workers=(1, 2)) -> d
     each time; the workers are warmed up first (numba's cache loaded), so the rate is the
     steady one a long campaign sees."""
     from edl_bench.mc import dask_client, run_campaign
+    from edl_bench.mc_store import read_rows
 
     out: dict = {"scenario": scenario, "cases": cases, "runs": {}}
     for w in workers:
@@ -362,8 +363,6 @@ def run_mc_bench(scenario: str = "nominal", cases: int = 4, workers=(1, 2)) -> d
                     log=lambda *a: None,
                 )
                 wall = time.perf_counter() - t0
-                from edl_bench.mc_store import read_rows
-
                 case_s = sorted(float(r["wall_time_s"]) for r in read_rows(Path(tmp) / "mc"))
         out["runs"][w] = {
             "wall_s": wall,
