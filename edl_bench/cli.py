@@ -106,10 +106,21 @@ def cmd_run(args: argparse.Namespace) -> int:
                 "--record summary: in process only (--mode inprocess), without a fault plan "
                 "or a live view (both read the bag)"
             )
+        if args.record == "none" and (
+            args.mode != "inprocess" or plan is not None or args.live is not None or when
+        ):
+            raise UsageError(
+                "--record none: in process only (--mode inprocess), without a fault plan, a "
+                "live view or checkpoints (it writes nothing)"
+            )
+        if args.record == "none" and args.out:
+            raise UsageError("--record none writes nothing: leave --out out")
     except (ParameterError, DdsError, UsageError, ckpts.CheckpointError) as exc:
         print(f"edl run: {exc}", file=sys.stderr)
         print("edl run: nothing was run or recorded", file=sys.stderr)
         return 2
+    if args.record == "none":
+        return _run_unrecorded(sc, args.seed, start)
     out = Path(args.out) if args.out else _default_out(sc.name, args.mode)
     if out.exists() and any(out.iterdir()):
         print(
@@ -219,6 +230,22 @@ def cmd_run(args: argparse.Namespace) -> int:
 
         print(f"edl run: report  {write_report(out, data=data)}")
     return code
+
+
+def _run_unrecorded(sc, seed: int, start) -> int:
+    """`edl run --record none`: the closed loop in process with no sink at all (as `edl
+    benchmark inprocess` times it): no bag, no summary, no directory; the result line only."""
+    from edl_bench.inprocess import run_inprocess
+
+    res = run_inprocess(sc, seed, None, start=start)
+    flown = res["sim_time_s"] - res.get("sim_start_s", 0.0)
+    ratio = flown / res["wall_time_s"] if res["wall_time_s"] > 0 else 0.0
+    print(
+        f"edl run: {sc.name} (inprocess) finished: {res['finish_reason']}, {flown:.2f} s sim "
+        f"in {res['wall_time_s']:.2f} s wall (x{ratio:.1f})"
+    )
+    print("edl run: nothing recorded (--record none)")
+    return 0
 
 
 def _plan(name: str | None, spec):
@@ -372,10 +399,11 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("--no-report", action="store_true", help="skip the plots and report page")
     r.add_argument(
         "--record",
-        choices=("all", "summary"),
+        choices=("all", "summary", "none"),
         default="all",
         help="all: the MCAP bag (the default); summary: in process, summary.json only "
-        "(events, touchdown and the figures, from the cores' outputs: no bag, no report)",
+        "(events, touchdown and the figures, from the cores' outputs: no bag, no report); "
+        "none: in process, nothing written (the result line only: timing, smoke runs)",
     )
     r.add_argument(
         "--live",
