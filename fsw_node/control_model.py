@@ -20,7 +20,7 @@ from itertools import combinations
 
 import numpy as np
 
-from edl_core.rotation import dcm_from_quat, norm
+from edl_core.rotation import cross, dcm_from_quat, norm
 
 AXES = ("x", "y", "z")
 
@@ -146,11 +146,18 @@ def enu_in_body(r_mci: np.ndarray, R_body_mci: np.ndarray, up_body: np.ndarray) 
     `up_body`; east is the spin axis cross the position (MCI) rotated into the body and
     made orthogonal to up."""
     up = np.asarray(up_body, float) / norm(up_body)
-    east_mci = np.cross([0.0, 0.0, 1.0], r_mci)
+    # edl_core.rotation.cross: np.cross's products and differences on floats (np.cross
+    # costs ~16 us on a single pair)
+    east_mci = cross(_SPIN_AXIS, r_mci)
     east = R_body_mci.T @ (east_mci / norm(east_mci))
     east = east - np.dot(east, up) * up
     east /= norm(east)
-    return np.column_stack([east, np.cross(up, east), up])
+    E = np.empty((3, 3))  # np.column_stack's C-ordered result, filled by column
+    E[:, 0], E[:, 1], E[:, 2] = east, cross(up, east), up
+    return E
+
+
+_SPIN_AXIS = np.array([0.0, 0.0, 1.0])  # MCI z (the onboard spin axis)
 
 
 def gravity_magnitude(r_mci: np.ndarray, gm: float) -> float:

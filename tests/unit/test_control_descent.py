@@ -269,3 +269,24 @@ def test_control_modules_import_only_fsw_side_code():
             for n in names:
                 ok = n == "." or n.split(".")[0] in allowed_roots or n.split(".")[0] == "edl_core"
                 assert ok, f"{path.name} imports {n}"
+
+
+def test_enu_in_body_equals_its_numpy_form_bit_for_bit():
+    """enu_in_body's small-vector cross products (edl_core.rotation.cross) give np.cross's
+    bits, and its matrix np.column_stack's values and C order."""
+    from fsw_node.control_model import enu_in_body
+
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        r = rng.normal(size=3) * 3.4e6
+        R = Rotation.random(random_state=rng).as_matrix()
+        up = rng.normal(size=3)
+        got = enu_in_body(r, R, up)
+        u = up / np.linalg.norm(up)
+        em = np.cross([0.0, 0.0, 1.0], r)
+        e = R.T @ (em / math.sqrt(float(em @ em)))
+        e = e - np.dot(e, u) * u
+        e /= math.sqrt(float(e @ e))
+        want = np.column_stack([e, np.cross(u, e), u])
+        assert got.flags.c_contiguous
+        assert got.tobytes() == want.tobytes()
