@@ -140,7 +140,10 @@ def dask_client(workers: int, scheduler: str | None):
 # often enough that the same case flew 1.23-1.38 times as long in a default worker as in a
 # plain process, and 1.05-1.12 times with these (paired, case 1 of seed 1, five pairs
 # each). Nothing here reads those figures; the memory limit is still enforced, checked
-# every 2 s instead of 0.1 s (a case holds a few hundred MB).
+# every 2 s instead of 0.1 s (a case holds a few hundred MB). What is left of the gap is the
+# loop itself (the same case run inside the worker's loop thread took 1.00 of a plain
+# process), mostly its heartbeat RPC every 0.5 s, whose interval the scheduler sets and no
+# configuration key does; the system monitor's disk counters are not it (0.998 off).
 QUIET_WORKERS = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "1s",
