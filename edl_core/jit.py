@@ -7,8 +7,10 @@ compiling is on: it is the compiler, not a model dependency.
 
 `fma(a, b, c)` is a * b + c rounded once (IEEE fused multiply-add), for kernels that must
 reproduce numpy's small matrix products bit for bit: numpy hands 3x3 products and dot
-products to OpenBLAS, whose kernels on this class of CPU accumulate with fused
-multiply-adds, left to right (tests/unit/test_entry_kernel.py holds the two equal). The
+products to OpenBLAS, whose kernels on the machines they were written on accumulate with
+fused multiply-adds, left to right (tests/unit/test_entry_kernel.py holds the two equal
+there). On a CPU where they do not (an AMD EPYC: tests/unit/_fma_premise.py), kernel
+and numpy form differ by round-off, and the bench and in process still agree. The
 compiled form is LLVM's llvm.fma (the hardware instruction, or an exact software
 fallback); the plain form is exact rational arithmetic.
 

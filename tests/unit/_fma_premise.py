@@ -1,9 +1,12 @@
 """The premise of the compiled kernels that reproduce numpy's small products bit for bit
 (fsw_node/entry_kernel.py, radar_node/beam_kernel.py): numpy's R.T @ H, R.T @ v and a @ b
 of 3-vectors on this machine are fma(a2, b2, fma(a1, b1, a0 * b0)). It holds for
-OpenBLAS's kernels on x86-64 CPUs with FMA (this project's machines); another BLAS or CPU
-may sum in another order, and the bit-for-bit tests are then undefined: `bitwise` skips
-them with this named, while each kernel's tolerance test still runs."""
+OpenBLAS's kernels on the x86-64 machines the kernels were written on. It does not
+on an AMD EPYC seen on 2026-12-17 (numpy 2.4.6, OpenBLAS 0.3.31, its Haswell core): there
+numpy's small products are not fused. Where it fails the bit-for-bit tests are undefined:
+`bitwise` skips them with this named, while each kernel's tolerance test still runs (its
+bound set by the conditioning, measured on that AMD machine). A run is still the same on
+the bench and in process on any machine: both call the same kernels."""
 
 from __future__ import annotations
 

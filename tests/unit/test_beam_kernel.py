@@ -79,6 +79,13 @@ def test_beam_ranges_equal_the_plain_geometry_to_the_last_bit(k):
     assert hit_disk > 0 or k == 0  # disks were met
 
 
+# A range to the ground comes from the ray-sphere quadratic, whose terms are of the
+# sphere's size: a rounding there moves it by ~eps * R_G (7.5e-10 m), whatever the range.
+# Measured where numpy's BLAS does not fuse (an AMD EPYC: numpy plain, the kernel fused):
+# up to 2.2 eps R_G. The bound is 8 eps R_G, 6 nm.
+RANGE_ABS_TOL = 8.0 * np.finfo(float).eps * R_G  # [m]
+
+
 def test_beam_ranges_agree_within_round_off():
     rng = np.random.default_rng(7)
     for _ in range(1500):
@@ -86,4 +93,4 @@ def test_beam_ranges_agree_within_round_off():
         for (r, t, c), (r0, t0, c0) in zip(_kernel(*case), reference(*case), strict=True):
             assert math.isclose(c, c0, rel_tol=1e-14, abs_tol=1e-15)
             if t == t0 and math.isfinite(r0):
-                assert math.isclose(r, r0, rel_tol=1e-12)
+                assert math.isclose(r, r0, rel_tol=1e-12, abs_tol=RANGE_ABS_TOL), (r, r0)

@@ -129,9 +129,21 @@ def _nav(rng, q, atm: bool) -> NavState:
     )
 
 
+def _error_tol(theta: float) -> float:
+    """[rad] round-off bound on a rotation vector of angle theta taken from a rotation
+    matrix whose elements carry a few ulp: its axis comes from the antisymmetric part,
+    sin(theta) times the axis, so a matrix error eps moves the vector by about
+    eps (1 + theta / sin(theta)), large near a half turn. 16 of those: measured where
+    numpy's BLAS does not fuse (an AMD EPYC: numpy plain, the kernel fused), the
+    differences reach 4.7 of them (3.4e-13 rad at 3.139 rad), 2.0 for a pointing error."""
+    s = math.sin(theta)
+    ratio = 1.0 if theta < 1e-6 else (theta / s if s > 0.0 else math.inf)
+    return 16.0 * np.finfo(float).eps * (1.0 + ratio)
+
+
 def test_errors_agree_with_the_numpy_form_within_round_off():
-    """On any machine: the kernel's attitude errors within 4 ulp-scale units (1e-15 rad
-    per rad of error, plus 1e-15 rad) of the numpy form's, over random states."""
+    """On any machine: the kernel's attitude errors within round-off (_error_tol) of the
+    numpy form's, over random states."""
     rng = np.random.default_rng(4)
     ctl = EntryAttitudeControl(PARAMS)
     ref = RefControl(ctl)
@@ -141,7 +153,8 @@ def test_errors_agree_with_the_numpy_form_within_round_off():
         ctl.R_hold, ref.R_hold = hold, hold
         ctl.in_atmosphere = ref.in_atm = k % 2 == 1
         got, want = ctl.attitude_error(nav), ref.error(nav)
-        assert np.allclose(got, want, rtol=4e-15, atol=1e-15), k
+        tol = _error_tol(float(np.linalg.norm(want)))
+        assert np.max(np.abs(np.asarray(got) - want)) <= tol, (k, got, want)
 
 
 @bitwise

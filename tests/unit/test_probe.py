@@ -13,15 +13,16 @@ import math
 
 import numpy as np
 import pytest
-from _fma_premise import bitwise
+from _fma_premise import BLAS_FMA, bitwise
 
 from edl_bench import cores
 from edl_bench.scenario import load_scenario
 from edl_core.contract import Command
 from edl_core.rotation import norm
 
-# agl: the snapshot sums |r|^2 in its own order (np.einsum), the probe as numpy's dot
-# product: they may differ by a rounding of |r| ~ 3.4e6 m, 4.7e-10 m per ulp.
+# agl: the snapshot sums |r|^2 in its own order (np.einsum), the probe with fused
+# multiply-adds (numpy's dot product where its BLAS fuses: _fma_premise): they may differ
+# by a rounding of |r| ~ 3.4e6 m, 4.7e-10 m per ulp.
 AGL_TOL = 2e-9  # [m]
 
 
@@ -46,7 +47,10 @@ def test_probe_equals_the_snapshot_over_the_whole_edl(winds):
             b = tr.bodies[i]
             assert mach == b.mach, (sim.cycle, mach, b.mach)
             o = int(sim.model.b_off[i])
-            assert agl == norm(sim.y[o : o + 3]) - sim.env.ground_radius
+            h = norm(sim.y[o : o + 3]) - sim.env.ground_radius
+            if BLAS_FMA:  # the probe's |r| is the fused dot product numpy's BLAS forms here
+                assert agl == h
+            assert math.isclose(agl, h, abs_tol=AGL_TOL), sim.cycle
             assert math.isclose(agl, b.altitude_agl, abs_tol=AGL_TOL), sim.cycle
             seen.add(len(sim.train.bodies))
             wind_seen = max(wind_seen, float(np.linalg.norm(tr.wind_enu)))
