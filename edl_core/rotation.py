@@ -81,33 +81,39 @@ def normalized(q: np.ndarray) -> np.ndarray:
     return -q if q[3] < 0.0 else q
 
 
+def _sqrt(x: float) -> float:
+    """np.sqrt on a float: NaN (not an error) below zero."""
+    return math.sqrt(x) if x >= 0.0 else math.nan
+
+
 def quat_from_dcm(R: np.ndarray) -> np.ndarray:
-    """Scalar-last unit quaternion of a rotation matrix (Shepperd's method), w >= 0."""
-    R = np.asarray(R, dtype=float)
-    tr = np.trace(R)
+    """Scalar-last unit quaternion of a rotation matrix (Shepperd's method), w >= 0.
+    The branch arithmetic on Python floats (the same IEEE operations numpy's scalars do,
+    np.trace's sum left to right); the final norm from numpy's dot product, as
+    np.linalg.norm takes it. tests/unit/test_quat_from_dcm.py holds it equal to the
+    all-numpy form bit for bit. Each branch's s is at least 2 for any real matrix (the
+    branch takes the largest of the trace and the diagonal), so no division meets a zero;
+    NaN passes through as in numpy."""
+    if not (type(R) is np.ndarray and R.dtype == np.float64):
+        R = np.asarray(R, dtype=float)
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
+    tr = (r00 + r11) + r22
     if tr > 0:
-        s = 2.0 * np.sqrt(tr + 1.0)
-        q = np.array(
-            [(R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, 0.25 * s]
-        )
-    elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
-        s = 2.0 * np.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2])
-        q = np.array(
-            [0.25 * s, (R[0, 1] + R[1, 0]) / s, (R[0, 2] + R[2, 0]) / s, (R[2, 1] - R[1, 2]) / s]
-        )
-    elif R[1, 1] > R[2, 2]:
-        s = 2.0 * np.sqrt(1.0 + R[1, 1] - R[0, 0] - R[2, 2])
-        q = np.array(
-            [(R[0, 1] + R[1, 0]) / s, 0.25 * s, (R[1, 2] + R[2, 1]) / s, (R[0, 2] - R[2, 0]) / s]
-        )
+        s = 2.0 * _sqrt(tr + 1.0)
+        q = [(r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s, 0.25 * s]
+    elif r00 > r11 and r00 > r22:
+        s = 2.0 * _sqrt(1.0 + r00 - r11 - r22)
+        q = [0.25 * s, (r01 + r10) / s, (r02 + r20) / s, (r21 - r12) / s]
+    elif r11 > r22:
+        s = 2.0 * _sqrt(1.0 + r11 - r00 - r22)
+        q = [(r01 + r10) / s, 0.25 * s, (r12 + r21) / s, (r02 - r20) / s]
     else:
-        s = 2.0 * np.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1])
-        q = np.array(
-            [(R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s, 0.25 * s, (R[1, 0] - R[0, 1]) / s]
-        )
+        s = 2.0 * _sqrt(1.0 + r22 - r00 - r11)
+        q = [(r02 + r20) / s, (r12 + r21) / s, 0.25 * s, (r10 - r01) / s]
     if q[3] < 0:
-        q = -q
-    return q / np.linalg.norm(q)
+        q = [-x for x in q]
+    a = np.array(q)
+    return a / math.sqrt(float(a.dot(a)))  # np.linalg.norm's own 1-D form, without its wrapper
 
 
 def quat_from_axis_angle(axis: np.ndarray, angle: float) -> np.ndarray:

@@ -19,7 +19,7 @@ from .train import Environment, Train
 def _enu_rows(
     y: np.ndarray,
     b_off: np.ndarray,
-    rigid: np.ndarray,
+    rigid: np.ndarray,  # [nb] 1 (or True) = 6-DOF: Model.b_rigid
     diag_b: np.ndarray,
     M: np.ndarray,
     qn: np.ndarray,
@@ -101,9 +101,8 @@ def truth_snapshot(
     nb = len(train.bodies)
     rows = np.empty((nb, 13))
     enu = np.empty((nb, 11))  # P_enu, V_enu, Q_enu, agl
-    rigid = np.array([b.rigid for b in train.bodies], dtype=np.bool_)
     _enu_rows(
-        y, model.b_off, rigid, diag_b, M, q_n2e, pl.rotation_rate, env.origin_enu,
+        y, model.b_off, model.b_rigid, diag_b, M, q_n2e, pl.rotation_rate, env.origin_enu,
         env.ground_radius, rows, enu,
     )  # fmt: skip
     R, V, Q, W = rows[:, 0:3], rows[:, 3:6], rows[:, 6:10], rows[:, 10:13]
