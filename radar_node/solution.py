@@ -40,11 +40,30 @@ class Solution:
     problems: list[str] = field(default_factory=list)
 
 
-def _weights(sigmas: np.ndarray) -> tuple[np.ndarray, bool]:
+def _weights(sigmas: list[float]) -> tuple[np.ndarray, bool]:
     """Inverse-variance weights, or equal weights if any sigma is zero (noise off)."""
-    if np.all(sigmas > 0.0):
-        return 1.0 / sigmas**2, True
-    return np.ones_like(sigmas), False
+    if all(x > 0.0 for x in sigmas):  # as np.all(sigmas > 0.0): a NaN is not > 0
+        return np.array([1.0 / (x * x) for x in sigmas]), True  # numpy's 1.0 / sigmas**2
+    return np.ones(len(sigmas)), False
+
+
+def _sum(w: np.ndarray) -> float:
+    """np.sum(w) of a short vector: numpy adds fewer than 8 elements left to right."""
+    if w.shape[0] >= 8:
+        return float(np.sum(w))
+    total = 0.0
+    for x in w.tolist():
+        total += x
+    return total
+
+
+def _max(xs: list[float]) -> float:
+    """np.max of a short list: a NaN anywhere wins."""
+    m = xs[0]
+    for x in xs[1:]:
+        if x > m or x != x:
+            m = x
+    return m
 
 
 _SVD_CACHE: dict[bytes, float] = {}
@@ -80,9 +99,10 @@ def solve(beams: list[RadarBeamOut], cos_nadir: np.ndarray, ground_radius: float
             hs.append(h)
             sh.append(abs(slope) * beams[i].range_sigma)
     if hs:
-        w, weighted = _weights(np.array(sh))
-        s.altitude = float(np.dot(w, hs) / np.sum(w))
-        s.altitude_sigma = float(1.0 / math.sqrt(np.sum(w))) if weighted else 0.0
+        w, weighted = _weights(sh)
+        sw = _sum(w)
+        s.altitude = float(np.dot(w, hs)) / sw
+        s.altitude_sigma = 1.0 / math.sqrt(sw) if weighted else 0.0
         s.altitude_valid = True
     else:
         s.problems.append("no valid beam points below the horizon")
@@ -94,9 +114,13 @@ def solve(beams: list[RadarBeamOut], cos_nadir: np.ndarray, ground_radius: float
         s.problems.append("valid beams do not span three dimensions")
         return s
     y = np.array([beams[i].doppler_velocity for i in good])
-    w, weighted = _weights(np.array([beams[i].doppler_sigma for i in good]))
+    w, weighted = _weights([beams[i].doppler_sigma for i in good])
     N = D.T @ (w[:, None] * D)
     s.velocity = np.linalg.solve(N, D.T @ (w * y))
-    s.velocity_sigma = float(math.sqrt(np.max(np.diag(np.linalg.inv(N))))) if weighted else 0.0
+    if weighted:
+        Ni = np.linalg.inv(N)
+        s.velocity_sigma = math.sqrt(_max([Ni[0, 0], Ni[1, 1], Ni[2, 2]]))
+    else:
+        s.velocity_sigma = 0.0
     s.velocity_valid = True
     return s
