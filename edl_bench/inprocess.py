@@ -100,6 +100,8 @@ class _Sinks:
     def __init__(self, sinks: list, bag: BagSink | None):
         self.sinks = sinks
         self.bag = bag
+        if len(sinks) == 1:  # one sink (a bag, or a Monte Carlo case's trace): its own methods
+            self.put, self.clock = sinks[0].put, sinks[0].clock
 
     def __bool__(self) -> bool:
         return bool(self.sinks)

@@ -33,39 +33,6 @@ SEED, CASE = 1, 1848
 R_MARS, R_BOUND, V_BOUND = 3.39e6, 5.0e4, 1.0e3
 
 
-def _fly() -> tuple[TruthSim, float, float]:
-    spec = cores.validate("nominal", 0)
-    disp = load_dispersions()
-    applied = disp.apply(spec, disp.sample(SEED, CASE), label=f"case {CASE} of seed {SEED}")
-    s = case_seed(SEED, CASE)
-    sim, radar = cores.make_sim(applied.spec, s), cores.make_radar(applied.spec, s)
-    fsw = cores.make_fsw(applied.spec, s)
-    worst_r, worst_v = 0.0, 0.0
-    while not sim.finished:
-        truth = sim.truth() if sim.radar_power else None
-        r = radar.measure(truth) if truth is not None else radar.off(sim.cycle, sim.t)
-        out = fsw.step(sim.imu(), r, sim.discrete())
-        sim.apply(out.command)
-        sim.take_events()
-        sim.advance()
-        names = [b.name for b in sim.train.bodies]
-        if "parachute" in names:
-            o = int(sim.model.b_off[names.index("parachute")])
-            rr = float(np.linalg.norm(sim.y[o : o + 3]))
-            vv = float(np.linalg.norm(sim.y[o + 3 : o + 6]))
-            worst_r = max(worst_r, abs(rr - R_MARS) if np.isfinite(rr) else np.inf)
-            worst_v = max(worst_v, vv if np.isfinite(vv) else np.inf)
-    return sim, worst_r, worst_v
-
-
-def test_the_parachute_stays_bounded_after_the_backshell_lands():
-    sim, worst_r, worst_v = _fly()
-    assert sim.finish_reason == "touchdown"
-    assert "backshell" in sim.train.grounded  # the anchor did land before the end
-    assert worst_r < R_BOUND and worst_v < V_BOUND, (worst_r, worst_v)
-    assert 1.4 < sim.touchdown.vertical_speed < 3.0
-
-
 def _rk4_gain(z: complex) -> float:
     """|R(z)| of the classical RK4 step on dy/dt = lambda y, z = lambda h."""
     return abs(1.0 + z + z * z / 2.0 + z**3 / 6.0 + z**4 / 24.0)
@@ -92,11 +59,13 @@ def _jacobian(sim: TruthSim) -> np.ndarray:
     return J
 
 
-def test_the_coarse_step_amplifies_the_anchored_train_the_fine_step_does_not():
-    """On every state of the flight (with the rule) where the backshell rests on the ground
-    and the riser is taut: the largest RK4 step gain |R(lambda h)| of a decaying mode
-    (Re lambda < 0), which a step that resolves the mode keeps below 1. The 25 ms step's
-    exceeds 1 (the mode grows instead of decaying); the fine step's does not."""
+@pytest.fixture(scope="module")
+def flight() -> dict:
+    """Case 1848 flown closed loop with the rule. Along the way: the parachute's worst
+    distance from R_MARS and inertial speed, and, on every state where the backshell rests
+    on the ground and the riser is taut, the largest RK4 step gain |R(lambda h)| of a
+    decaying mode (Re lambda < 0) of the right-hand side's Jacobian, for the 25 ms step
+    and for the fine one."""
     spec = cores.validate("nominal", 0)
     disp = load_dispersions()
     applied = disp.apply(spec, disp.sample(SEED, CASE), label=f"case {CASE} of seed {SEED}")
@@ -104,24 +73,45 @@ def test_the_coarse_step_amplifies_the_anchored_train_the_fine_step_does_not():
     sim, radar = cores.make_sim(applied.spec, s), cores.make_radar(applied.spec, s)
     fsw = cores.make_fsw(applied.spec, s)
     h_coarse, h_fine = sim.dt / sim.substeps_parachute, sim.dt / sim.substeps_fine
-    coarse, fine, taut = 0.0, 0.0, 0
+    out = {"worst_r": 0.0, "worst_v": 0.0, "coarse": 0.0, "fine": 0.0, "taut": 0}
     while not sim.finished:
         truth = sim.truth() if sim.radar_power else None
         r = radar.measure(truth) if truth is not None else radar.off(sim.cycle, sim.t)
         sim.apply(fsw.step(sim.imu(), r, sim.discrete()).command)
         sim.take_events()
         sim.advance()
-        if "parachute" not in [b.name for b in sim.train.bodies]:
+        names = [b.name for b in sim.train.bodies]
+        if "parachute" not in names:
             continue
+        o = int(sim.model.b_off[names.index("parachute")])
+        rr = float(np.linalg.norm(sim.y[o : o + 3]))
+        vv = float(np.linalg.norm(sim.y[o + 3 : o + 6]))
+        out["worst_r"] = max(out["worst_r"], abs(rr - R_MARS) if np.isfinite(rr) else np.inf)
+        out["worst_v"] = max(out["worst_v"], vv if np.isfinite(vv) else np.inf)
         if "backshell" not in sim.train.grounded:
             continue
         if next(ln for ln in sim.truth().lines if ln.name == "riser").tension <= 0.0:
             continue  # slack: no line mode
-        taut += 1
+        out["taut"] += 1
         lam = np.linalg.eigvals(_jacobian(sim))
         lam = lam[lam.real < 0.0]
-        coarse = max(coarse, max(_rk4_gain(x * h_coarse) for x in lam))
-        fine = max(fine, max(_rk4_gain(x * h_fine) for x in lam))
-    assert taut >= 3, taut  # the riser was taut on its grounded anchor
-    assert coarse > 1.5, coarse  # measured: 2.1 (lambda near -92 + 89j 1/s)
-    assert fine <= 1.0, fine
+        out["coarse"] = max(out["coarse"], max(_rk4_gain(x * h_coarse) for x in lam))
+        out["fine"] = max(out["fine"], max(_rk4_gain(x * h_fine) for x in lam))
+    out["sim"] = sim
+    return out
+
+
+def test_the_parachute_stays_bounded_after_the_backshell_lands(flight):
+    sim = flight["sim"]
+    assert sim.finish_reason == "touchdown"
+    assert "backshell" in sim.train.grounded  # the anchor did land before the end
+    assert flight["worst_r"] < R_BOUND and flight["worst_v"] < V_BOUND, flight
+    assert 1.4 < sim.touchdown.vertical_speed < 3.0
+
+
+def test_the_coarse_step_amplifies_the_anchored_train_the_fine_step_does_not(flight):
+    """A step that resolves a decaying mode keeps its gain below 1. The 25 ms step's
+    exceeds 1 (the mode grows instead of decaying); the fine step's does not."""
+    assert flight["taut"] >= 3, flight  # the riser was taut on its grounded anchor
+    assert flight["coarse"] > 1.5, flight  # measured: 2.06 (lambda near -92 + 89j 1/s)
+    assert flight["fine"] <= 1.0, flight
