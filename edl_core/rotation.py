@@ -96,6 +96,8 @@ def quat_from_dcm(R: np.ndarray) -> np.ndarray:
     NaN passes through as in numpy."""
     if not (type(R) is np.ndarray and R.dtype == np.float64):
         R = np.asarray(R, dtype=float)
+    if R.shape != (3, 3):
+        raise ValueError(f"quat_from_dcm: a rotation matrix is 3x3, not of shape {R.shape}")
     (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
     tr = (r00 + r11) + r22
     if tr > 0:

@@ -108,3 +108,9 @@ def test_is_the_rotation_s_quaternion():
         assert q[3] >= 0.0
         assert math.isclose(float(np.linalg.norm(q)), 1.0, rel_tol=0, abs_tol=4e-16)
         assert min(np.abs(q - q0).max(), np.abs(q + q0).max()) < 1e-14
+
+
+def test_a_matrix_of_another_shape_is_refused_by_name():
+    for bad in (np.eye(4), np.ones(3), [[1.0, 0.0], [0.0, 1.0]]):
+        with pytest.raises(ValueError, match="3x3"):
+            quat_from_dcm(bad)
