@@ -117,6 +117,7 @@ def run_bench(
     out = Path(out)
     try:
         executors.kind()  # every process reads it: refuse a bad value before starting any
+        executors.recorder_kind()
     except ValueError as exc:
         raise BenchError(str(exc)) from None
     if plan is not None and spec.commander == "scripted":

@@ -11,6 +11,18 @@ The kind is `EDL_EXECUTOR` in the environment (the launcher's children inherit i
 - `single`: rclpy's SingleThreadedExecutor (the wait-set executor), as a fallback.
 Both run the callbacks in the spinning thread, one at a time, so the lock-step order and
 the recorded bytes are the same with either (tests/bench).
+
+The recorder is the exception: it spins the wait-set executor whatever EDL_EXECUTOR says
+(`EDL_RECORDER_EXECUTOR`, default `single`, overrides it for the recorder alone). A
+recorder starved for more than about a second at a time (stopped with SIGSTOP for 1.5 s
+every 1.6 s through a drop on the bench) lost whole runs of messages with the
+EventsExecutor: a hundred imu increments, or every radar measurement from cycle 1058 to
+the end, in 5 of 6 runs (and with shared memory off, or its port health check at 60 s,
+still), while the nodes of the loop, never starved, had every one of them. With the
+wait-set executor none was lost, in 5 runs; tests/bench/test_recorder_stall.py stops it
+twelve times (on the EventsExecutor that failed in 2 of 3 runs).
+The nodes of the loop keep the EventsExecutor: a message they lose would stall the
+lock-step with an error naming the topic, never pass unnoticed; a recorder's loss would.
 """
 
 from __future__ import annotations
@@ -25,18 +37,27 @@ if TYPE_CHECKING:  # rclpy is imported only where an executor is made: the launc
 KINDS = ("events", "single")
 
 
-def kind() -> str:
-    k = os.environ.get("EDL_EXECUTOR", "events").strip().lower() or "events"
+def kind(var: str = "EDL_EXECUTOR", default: str = "events") -> str:
+    """The executor kind `var` in the environment names (`default` when unset or empty)."""
+    k = os.environ.get(var, default).strip().lower() or default
     if k not in KINDS:
-        raise ValueError(f"EDL_EXECUTOR={k!r}: expected one of {', '.join(KINDS)}")
+        raise ValueError(f"{var}={k!r}: expected one of {', '.join(KINDS)}")
     return k
 
 
-def for_node(node: Node) -> Executor:
-    """A new executor of the configured kind with `node` added."""
+def recorder_kind() -> str:
+    """The recorder's executor kind (the wait-set one unless EDL_RECORDER_EXECUTOR says)."""
+    return kind("EDL_RECORDER_EXECUTOR", "single")
+
+
+def for_node(node: Node, which: str | None = None) -> Executor:
+    """A new executor with `node` added: of kind `which`, or the configured kind."""
     from rclpy.executors import SingleThreadedExecutor
 
-    if kind() == "events":
+    which = kind() if which is None else which
+    if which not in KINDS:
+        raise ValueError(f"executor kind {which!r}: expected one of {', '.join(KINDS)}")
+    if which == "events":
         from rclpy.experimental import EventsExecutor
 
         ex = EventsExecutor(context=node.context)

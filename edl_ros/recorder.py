@@ -260,7 +260,8 @@ def spin_until_shutdown(rec: Recorder, period_s: float = 0.05) -> None:
     """Spin until a signal, an rclpy shutdown or a shutdown request; then close the bag."""
     ex = None
     try:
-        ex = executors.for_node(rec)  # made once (edl_ros.executors)
+        # the wait-set executor unless told otherwise: why, in edl_ros.executors
+        ex = executors.for_node(rec, executors.recorder_kind())
         while rclpy.ok() and not rec.shutdown_requested:
             ex.spin_once(timeout_sec=period_s)
     except (KeyboardInterrupt, ExternalShutdownException):

@@ -45,3 +45,39 @@ def stop_once_recording(out: Path, seconds: float, min_bytes: int = 20_000) -> l
 
     threading.Thread(target=run, daemon=True).start()
     return stopped
+
+
+def stop_repeatedly(
+    out: Path, seconds: float, between: float, times: int, min_bytes: int = 20_000
+) -> list[int]:
+    """In a thread: once the recorder writing to `out` has written `min_bytes`, stop it for
+    `seconds`, let it run for `between`, `times` times over (a recorder starved again and
+    again, as on a loaded machine). Returns the list the pid is appended to at each stop.
+    It gives up once the recorder is gone, and never leaves it stopped."""
+    stopped: list[int] = []
+
+    def run() -> None:
+        deadline = time.monotonic() + 300.0
+        pid = None
+        while time.monotonic() < deadline and pid is None:
+            p = recorder_pid(out)
+            mcaps = list(out.glob("*.mcap"))
+            if p and mcaps and mcaps[0].stat().st_size > min_bytes:
+                pid = p
+            else:
+                time.sleep(0.02)
+        for _ in range(times if pid else 0):
+            try:
+                os.kill(pid, signal.SIGSTOP)
+            except ProcessLookupError:
+                return
+            stopped.append(pid)
+            time.sleep(seconds)
+            try:
+                os.kill(pid, signal.SIGCONT)
+            except ProcessLookupError:
+                return
+            time.sleep(between)
+
+    threading.Thread(target=run, daemon=True).start()
+    return stopped

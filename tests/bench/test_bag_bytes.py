@@ -108,3 +108,22 @@ def test_an_unknown_executor_kind_is_refused(monkeypatch):
     monkeypatch.setenv("EDL_EXECUTOR", "multi")
     with pytest.raises(ValueError, match="EDL_EXECUTOR='multi'"):
         executors.kind()
+
+
+def test_the_recorder_spins_the_wait_set_executor_unless_told(monkeypatch, tmp_path):
+    """The recorder's kind is its own (edl_ros.executors: why): the wait-set one whatever
+    EDL_EXECUTOR says, EDL_RECORDER_EXECUTOR to change it, a bad value refused by name
+    before any process starts."""
+    from edl_bench.launcher import BenchError, run_bench
+    from edl_bench.scenario import load_scenario
+    from edl_ros import executors
+
+    monkeypatch.delenv("EDL_RECORDER_EXECUTOR", raising=False)
+    monkeypatch.setenv("EDL_EXECUTOR", "events")
+    assert executors.recorder_kind() == "single"
+    monkeypatch.setenv("EDL_RECORDER_EXECUTOR", "events")
+    assert executors.recorder_kind() == "events"
+    monkeypatch.setenv("EDL_RECORDER_EXECUTOR", "multi")
+    with pytest.raises(BenchError, match="EDL_RECORDER_EXECUTOR='multi'"):
+        run_bench(load_scenario("drop"), 0, tmp_path / "run")
+    assert not (tmp_path / "run").exists()

@@ -5,7 +5,13 @@ its nodes answer, so meanwhile the sim publishes more than the streams' writer h
 and reliable keep_last writers drop what a reader has not taken (without the wait, a
 6 s stop lost 2301 of the scripted run's 19892 truth messages, and this test's 4 s stop
 391 of the drop's 1150). Every cycle must be in the bag, and the run's bytes are those of
-a run whose recorder was never stopped."""
+a run whose recorder was never stopped.
+
+The recorder stopped again and again, for longer than a second each time, is the harder
+case: with rclpy's EventsExecutor it lost whole runs of messages of the streams it was not
+waited on for (a hundred imu increments, or radar measurements to the end of the run),
+though every node of the loop had them; it now spins the wait-set executor
+(edl_ros.executors). Run with EDL_RECORDER_EXECUTOR=events, the second test fails."""
 
 from __future__ import annotations
 
@@ -18,11 +24,22 @@ from edl_bench.scenario import load_scenario
 from edl_ros.bag import read_messages
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from _recorder_stop import stop_once_recording  # noqa: E402
+from _recorder_stop import stop_once_recording, stop_repeatedly  # noqa: E402
+
+TOPICS = [
+    f"/edl/{t}"
+    for t in ("truth/state", "fsw/command", "imu/increment", "fsw/nav", "radar/measurement")
+] + ["/edl/sensors/discrete", "/clock", "/tf"]
 
 
-def _cycles(bag: Path, topic: str) -> list[int]:
-    return [int(m.msg.cycle) for m in read_messages(bag, [topic])]
+def _missing(bag: Path, n: int) -> dict[str, tuple]:
+    """Per per-cycle stream whose cycles 0..n are not all in the bag: how many are missing,
+    the first three and the last (empty when every stream is whole)."""
+    seen: dict[str, set[int]] = {t: set() for t in TOPICS if t not in ("/clock", "/tf")}
+    for m in read_messages(bag, list(seen)):
+        seen[m.topic].add(int(m.msg.cycle))
+    gone = {t: sorted(set(range(n + 1)) - s) for t, s in seen.items()}
+    return {t: (len(c), c[:3], c[-1:]) for t, c in gone.items() if c}
 
 
 def test_a_recorder_stopped_mid_run_loses_no_cycle(drop_inprocess, tmp_path):
@@ -30,9 +47,17 @@ def test_a_recorder_stopped_mid_run_loses_no_cycle(drop_inprocess, tmp_path):
     stopped = stop_once_recording(out, 4.0, min_bytes=200_000)
     res = run_bench(load_scenario("drop"), 0, out)
     assert stopped, "the recorder was never seen recording"
-    n = int(res["cycles"])
-    assert _cycles(out, "/edl/truth/state") == list(range(n + 1))
-    assert _cycles(out, "/edl/fsw/command") == list(range(n + 1))
-    topics = [f"/edl/{t}" for t in ("truth/state", "fsw/command", "imu/increment", "fsw/nav")]
-    topics += ["/edl/radar/measurement", "/clock", "/tf"]
-    assert first_difference(out, drop_inprocess, topics) is None
+    assert _missing(out, int(res["cycles"])) == {}
+    assert first_difference(out, drop_inprocess, TOPICS) is None
+
+
+def test_a_recorder_starved_again_and_again_loses_nothing(drop_inprocess, tmp_path):
+    """Twelve stops of 1.5 s, 0.1 s apart, from the first cycles on: every stream whole (the
+    count, first and last cycles missing per topic, if any, in the message), the bytes
+    those of the in-process run."""
+    out = tmp_path / "bench"
+    stopped = stop_repeatedly(out, 1.5, 0.1, 12)
+    res = run_bench(load_scenario("drop"), 0, out)
+    assert len(stopped) >= 6, f"the recorder was stopped {len(stopped)} times, not 6 or more"
+    assert _missing(out, int(res["cycles"])) == {}
+    assert first_difference(out, drop_inprocess, TOPICS) is None
