@@ -39,7 +39,6 @@ from edl_bench.dds import (
 )
 from edl_bench.harness import node_command, params_yaml, recorder_command
 from edl_bench.launcher import RECORDER_LAG, run_parameters
-from edl_ros.topics import by_name
 
 DEFAULT_DOMAIN = 0  # outside the 1..100 that `edl run` leases, so the two never meet
 
@@ -89,7 +88,8 @@ def write_recipe(
     bag = Path(bag).resolve() if bag else out / "bag"
     # lock-step: the sim waits while the recorder lags (sim_node.node; as edl run's bench)
     params["sim_node"]["recorder_lag"] = RECORDER_LAG
-    commands = {"recorder": recorder_command(bag, progress_topic=by_name("truth/state").full)}
+    # the nodes whose every-cycle streams it keeps up with (the slowest: edl_ros.recorder)
+    commands = {"recorder": recorder_command(bag, progress_of=sorted(params))}
     for node, p in params.items():
         f = out / f"{node}.yaml"
         f.write_text(params_yaml(p))

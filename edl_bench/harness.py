@@ -170,12 +170,14 @@ def recorder_command(
     bag_dir: Path,
     topics_file: Path | None = None,
     custom_file: Path | None = None,
-    progress_topic: str | None = None,
+    progress_of: Iterable[str] | None = None,
 ) -> list[str]:
-    """How the recorder is started (no topics file: the bench's whole topic table)."""
+    """How the recorder is started (no topics file: the bench's whole topic table;
+    `progress_of`: the nodes on whose every-cycle streams it reports its slowest progress:
+    edl_ros.recorder)."""
     cmd = [str(BIN / "edl_recorder"), "--bag-dir", str(bag_dir)]
-    if progress_topic is not None:
-        cmd += ["--progress-topic", progress_topic]
+    if progress_of:
+        cmd += ["--progress-of", ",".join(progress_of)]
     if topics_file is not None:
         cmd += ["--topics", str(topics_file)]
     if custom_file is not None:
@@ -253,11 +255,11 @@ class Harness:
         bag_dir: Path,
         topics: Iterable[Topic],
         custom: dict | None = None,
-        progress_topic: str | None = None,
+        progress_of: Iterable[str] | None = None,
     ) -> Proc:
         tf = self.write("topics.yaml", yaml.safe_dump(topic_list(topics)))
         cf = self.write("custom.json", json.dumps(custom)) if custom else None
-        return self.start("recorder", recorder_command(bag_dir, tf, cf, progress_topic))
+        return self.start("recorder", recorder_command(bag_dir, tf, cf, progress_of))
 
     def module(self, name: str, module: str, args: list[str]) -> Proc:
         return self.start(name, [str(BIN / "python"), "-m", module, *args, *ros_args(name)])

@@ -31,6 +31,12 @@ bus faults may not: its injector starts with the run).
 
 With a live view (`live`), the live bridge (edl_ros.live_bridge) starts before the nodes,
 and every node waits for one reader more (the bridge) before its first cycle.
+
+In lock-step the sim waits while the recorder is more than RECORDER_LAG cycles behind on
+the slowest of the streams the run's nodes publish every cycle (edl_ros.recorder: why the
+slowest), and once the recorder has closed the bag, every one of those streams must be in
+it as many times as truth/state (`check_recording`). A bag short of any is a BenchError
+naming the streams and their counts; the bag stays as recorded.
 """
 
 from __future__ import annotations
@@ -42,14 +48,24 @@ from edl_bench.dds import DdsOptIn
 from edl_bench.harness import BenchError, Harness, read_json, ros_args
 from edl_bench.scenario import RunSpec
 from edl_ros import executors
-from edl_ros.topics import FAULT_TOPICS, TIMING_TOPICS, TOPICS, by_name
+from edl_ros.bag import BagReadError
+from edl_ros.bag import topics as bag_topics
+from edl_ros.topics import FAULT_TOPICS, TIMING_TOPICS, TOPICS, by_name, per_cycle
 from fault_node.plan import FaultPlan
 
-# Cycles the recorder may fall behind a lock-step run before the sim waits for it (below
-# the streams' writer history of 1000: sim_node.node).
+# Cycles the recorder may fall behind a lock-step run, on the slowest of the streams the
+# run's nodes publish every cycle, before the sim waits for it (below the streams' writer
+# history of 1000: sim_node.node, edl_ros.recorder).
 RECORDER_LAG = 400
 
-__all__ = ["BenchError", "bench_nodes", "node_parameters", "run_bench", "run_parameters"]
+__all__ = [
+    "BenchError",
+    "bench_nodes",
+    "check_recording",
+    "node_parameters",
+    "run_bench",
+    "run_parameters",
+]
 
 
 def node_parameters(
@@ -156,7 +172,7 @@ def run_bench(
         if pacing[0] == "realtime":
             h.recorder(out, topics, custom)
         else:  # lock-step: the sim waits while the recorder lags (sim_node.node)
-            h.recorder(out, topics, custom, progress_topic=by_name("truth/state").full)
+            h.recorder(out, topics, custom, progress_of=bench_nodes(spec))
             params["sim_node"]["recorder_lag"] = RECORDER_LAG
         if live is not None:
             _start_live(h, *live)
@@ -197,7 +213,28 @@ def run_bench(
             raise BenchError(f"{res['detail']}\n  sim_node log tail:\n{tail}") from None
         res = read_json(result_file)
         h.wait_exit([n for n in nodes if n != "sim_node"])
+    if pacing[0] != "realtime":
+        check_recording(out, bench_nodes(spec))
     return res
+
+
+def check_recording(out: Path, nodes: tuple[str, ...]) -> None:
+    """Every stream the `nodes` publish each cycle is in the bag at `out` as many times as
+    truth/state (counted by reading the bag back), else a BenchError naming each short or
+    long stream with its count."""
+    try:
+        counts = {name: info.count for name, info in bag_topics(out).items()}
+    except BagReadError as exc:
+        raise BenchError(f"the recording cannot be read back: {exc}") from None
+    truth = by_name("truth/state").full
+    want = counts.get(truth, 0)
+    off = {t: counts.get(t, 0) for t in per_cycle(nodes) if counts.get(t, 0) != want}
+    if off:
+        named = ", ".join(f"{t} {n}" for t, n in off.items())
+        raise BenchError(
+            f"the recording in {out} is incomplete: {truth} has {want} messages, but {named} "
+            "(streams published every cycle must match it; the bag is kept as recorded)"
+        )
 
 
 def _process_faults(h: Harness, plan: FaultPlan, params: dict, spec: RunSpec):

@@ -111,8 +111,8 @@ def run_replay(
         if has_bus(bag):  # a run with a fault plan: the inputs as read behind the injector
             params["fault_bus"] = True
         result_file = h.work / "player.json"
-        cmd_topic = next(t.full for t in TOPICS if t.name == "fsw/command")
-        h.recorder(out, [t for t in TOPICS if t.name in OUTPUT_TOPICS], progress_topic=cmd_topic)
+        outputs = [t for t in TOPICS if t.name in OUTPUT_TOPICS]
+        h.recorder(out, outputs, progress_of=(NODES[node],))  # its slowest: edl_ros.recorder
         h.node(NODES[node], params)
         player_args = ["--bag", str(bag), "--window", str(window), "--timeout", str(timeout)]
         player_args += ["--recorder-lag", str(RECORDER_LAG)]

@@ -11,10 +11,11 @@ fault/*, then the frame tick on fault/frame. Cycle k goes out only once the comm
 >= k - W has come back on fsw/command (W = 1: strict lock-step); a cycle whose command
 never comes (e.g. a crafted missing IMU sample the node skips) does not block, since any
 later command counts. With `--recorder-lag L`, it also waits for the recorder (run with
-`--progress-topic` on fsw/command; edl_ros.recorder) to have taken all but L of the
-commands back so far: the player runs as fast as the node answers, and a recorder starved
-for a few seconds would otherwise fall more than the writers' history (keep_last 1000)
-behind, and the node's reliable writers would drop what it had not yet taken.
+`--progress-of` the node: edl_ros.recorder) to have taken all but L of the commands back
+so far, on the slowest of the streams the node publishes every cycle: the player runs as
+fast as the node answers, and a recorder starved for a few seconds would otherwise fall
+more than the writers' history (keep_last 1000) behind, and the node's reliable writers
+would drop what it had not yet taken.
 After the last cycle it waits for the commands to come back (or
 for `timeout` s without progress), publishes sim/status FINISHED (transient local: the
 node exits on it) and writes a JSON result. Started and watched by edl_bench.replay

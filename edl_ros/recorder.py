@@ -90,13 +90,20 @@ def bench_topics() -> list[tuple[str, str, QosSpec]]:
 READER_DEPTH = 10_000
 
 
-# With a progress topic (``--progress-topic``), the recorder publishes on ~/progress
-# (std_msgs/UInt64) how many messages of that topic it has taken so far: every
-# PROGRESS_EVERY of them and on each flush. A producer that can wait (the replay player)
-# holds back while the recorder lags, so a starved recorder never falls further behind a
-# writer than the writer's own history (keep_last 1000 on the streams): past that, a
-# reliable keep_last writer drops its oldest unacknowledged samples, whatever the reader's
-# depth.
+# With progress topics (``--progress-topic``, repeatable), the recorder publishes on
+# ~/progress (std_msgs/UInt64) how many messages it has taken of the one it is furthest
+# behind on: every PROGRESS_EVERY messages of each, and on each flush. A producer that can
+# wait (sim_node in lock-step, the replay player) holds back while the recorder lags, so a
+# starved recorder never falls further behind a writer than the writer's own history
+# (keep_last 1000 on the streams): past that, a reliable keep_last writer drops its oldest
+# unacknowledged samples, whatever the reader's depth. The slowest topic, not one of them:
+# a reliable reader hands its messages over in order, so one message that the transport
+# dropped while the recorder was stopped holds every later one of its topic back until the
+# writer repairs it, at its next heartbeat (3 s by default: about 1000 cycles of the bench
+# in lock-step). A producer waiting on another topic ran on meanwhile, and the writer's
+# history could lose that message for good: the likely cause of the 2 or 3 imu increments a
+# recorder stopped once for 4 s lost in about one run in ten under load, while truth/state,
+# the topic waited on, never lost one.
 PROGRESS_EVERY = 20
 
 
@@ -137,16 +144,15 @@ class Recorder(Node):
         flush_period_s: float = 1.0,
         share_roots: Any = None,
         custom_data: Mapping[str, str] | None = None,
-        progress_topic: str | None = None,
+        progress_topic: str | Iterable[str] | None = None,
         **node_kwargs: Any,
     ) -> None:
         super().__init__(node_name, **node_kwargs)
         self.shutdown_requested = False
         self._progress_pub = None
-        self._progress_topic = (
-            None if progress_topic is None else self.resolve_topic_name(progress_topic)
-        )
-        self.progress_count = 0
+        names = [progress_topic] if isinstance(progress_topic, str) else progress_topic or []
+        self._progress: dict[str, int] = {self.resolve_topic_name(n): 0 for n in names}
+        self.progress_count = 0  # messages taken of the progress topic furthest behind
         self._times = LogClock(share_roots)
         self._pending: list[tuple[str, str, bytes]] = []
         self._clock_topic_name = self.resolve_topic_name(clock_topic)
@@ -182,9 +188,10 @@ class Recorder(Node):
                     clock_cls, self._clock_topic_name, self._on_clock_raw, qos, raw=True
                 )
             )
-        if self._progress_topic is not None:
-            if self._progress_topic not in {e[0] for e in entries}:
-                raise ValueError(f"progress topic {self._progress_topic} is not recorded")
+        if self._progress:
+            missing = sorted(set(self._progress) - {e[0] for e in entries})
+            if missing:
+                raise ValueError(f"progress topic {', '.join(missing)} is not recorded")
             from std_msgs.msg import UInt64
 
             self._progress_msg = UInt64()
@@ -200,15 +207,17 @@ class Recorder(Node):
             if topic == self._clock_topic_name:
                 self._on_clock_raw(data)
             self._record(topic, mtype, data)
-            if topic == self._progress_topic:
-                self.progress_count += 1
-                if self.progress_count % PROGRESS_EVERY == 0:
+            n = self._progress.get(topic)
+            if n is not None:
+                self._progress[topic] = n + 1
+                if (n + 1) % PROGRESS_EVERY == 0:
                     self._publish_progress()
 
         return cb
 
     def _publish_progress(self) -> None:
         if self._progress_pub is not None:
+            self.progress_count = min(self._progress.values())
             self._progress_msg.data = self.progress_count
             self._progress_pub.publish(self._progress_msg)
 
@@ -275,6 +284,19 @@ def spin_until_shutdown(rec: Recorder, period_s: float = 0.05) -> None:
                 pass
 
 
+def _progress_topics(topics: list[str] | None, nodes: str | None) -> list[str]:
+    """--progress-topic's names, then those of the streams --progress-of's nodes publish
+    every cycle (edl_ros.topics.per_cycle)."""
+    from edl_ros.topics import TOPICS, per_cycle
+
+    publishers = tuple(n.strip() for n in (nodes or "").split(",") if n.strip())
+    unknown = sorted(set(publishers) - {t.publisher for t in TOPICS})
+    if unknown:
+        raise ValueError(f"--progress-of {', '.join(unknown)}: no such node in the topic table")
+    names = list(topics or [])
+    return names + [t for t in per_cycle(publishers) if t not in names]
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv if argv is None else argv)
     ap = argparse.ArgumentParser(prog="edl-recorder", description=__doc__.split("\n")[0])
@@ -288,10 +310,22 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--flush-period", type=float, default=1.0, help="s of wall time; 0: off")
     ap.add_argument(
         "--progress-topic",
+        action="append",
         default=None,
-        help="publish on ~/progress how many messages of this recorded topic were taken",
+        help="publish on ~/progress how many messages were taken of the slowest of these "
+        "recorded topics (repeatable)",
+    )
+    ap.add_argument(
+        "--progress-of",
+        default=None,
+        help="comma-separated nodes (e.g. fsw_node,radar_node,sim_node): the progress topics "
+        "are the streams the bench's topic table has them publish every cycle",
     )
     args = ap.parse_args(remove_ros_args(args=argv)[1:])
+    try:
+        progress = _progress_topics(args.progress_topic, args.progress_of)
+    except ValueError as exc:
+        ap.error(str(exc))
     rclpy.init(args=argv)
     rec = None
     try:
@@ -302,7 +336,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             custom_data=json.loads(Path(args.custom).read_text()) if args.custom else None,
             clock_topic=args.clock_topic,
             flush_period_s=args.flush_period,
-            progress_topic=args.progress_topic,
+            progress_topic=progress,
         )
         spin_until_shutdown(rec)
         print(f"recorder: wrote {rec.bag.message_count} messages to {rec.bag.path}", flush=True)

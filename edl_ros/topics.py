@@ -262,3 +262,9 @@ def by_name(name: str) -> Topic:
         if t.name == name or t.full == name:
             return t
     raise KeyError(name)
+
+
+def per_cycle(publishers) -> list[str]:
+    """The full names of the streams the given nodes publish once every lock-step cycle (the
+    ones a recorder must keep up with, and a bag must hold once per cycle)."""
+    return [t.full for t in TOPICS if t.rate == "every cycle" and t.publisher in publishers]

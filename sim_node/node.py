@@ -12,8 +12,9 @@ Before cycle 0 it waits until each stream has `min_subscribers` readers (the rec
 the node that consumes it) and /clock the recorder's and every sim-time node's, so a
 recorder started before or after the nodes gets every message from the first cycle on.
 In lock-step with `recorder_lag` L > 0 (the launcher's runs: edl_bench.launcher), it also
-holds cycle k back until the recorder has taken all but L of the truth/state messages
-published so far (it reports them on recorder/progress: edl_ros.recorder): a lock-step
+holds cycle k back until the recorder has taken all but L of the cycles published so far,
+on the slowest of the streams published every cycle (it reports that count on
+recorder/progress: edl_ros.recorder, which says why the slowest): a lock-step
 runs as fast as its nodes answer, and a recorder starved for seconds on a loaded machine
 would otherwise fall more than the streams' writer history (keep_last 1000) behind, and the
 reliable writers would drop what it had not yet taken.
@@ -34,7 +35,7 @@ Parameters: the truth core's inputs (sim_node.inputs: files.<role>, cycle, max_t
 substeps_*, locate_taut, parachute_model), the common ones (edl_ros.node), stall_timeout
 [s], result_file (JSON with the finish reason and timing, for the launcher), command_topic
 (fsw/command, or fault/command behind fault_node in a run with a fault plan),
-recorder_lag (lock-step: truth/state messages the recorder may be behind; 0: no wait).
+recorder_lag (lock-step: cycles the recorder may be behind; 0: no wait).
 """
 
 from __future__ import annotations
@@ -78,7 +79,7 @@ class SimNode(EdlNode):
                 "pacing": ("lockstep", "lockstep (wait for each command) or realtime"),
                 "rate": (1.0, "realtime: sim seconds per wall-clock second"),
                 "deadline_policy": ("count", "realtime, a late command: count, warn or fail"),
-                "recorder_lag": (0, "lockstep: truth/state messages the recorder may lag; 0: any"),
+                "recorder_lag": (0, "lockstep: cycles the recorder may lag; 0: any"),
             },
         )
         self.stall_timeout = float(self.params["stall_timeout"])
@@ -231,9 +232,9 @@ class SimNode(EdlNode):
             self._publish_cycle()
             if self.recorder_lag and not self._wait_recorder():
                 return self._stalled(
-                    f"lock-step stalled: the recorder took no truth/state for "
+                    f"lock-step stalled: the recorder made no progress for "
                     f"{self.stall_timeout:.1f} s while {self.n_published - self.recorded} "
-                    f"behind (allowed: {self.recorder_lag})"
+                    f"cycles behind on its slowest stream (allowed: {self.recorder_lag})"
                 )
             if self.script is not None:
                 mach, agl = sim.probe()

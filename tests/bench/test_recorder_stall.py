@@ -18,8 +18,10 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+import pytest
+
 from edl_bench.compare import first_difference
-from edl_bench.launcher import run_bench
+from edl_bench.launcher import BenchError, bench_nodes, check_recording, run_bench
 from edl_bench.scenario import load_scenario
 from edl_ros.bag import read_messages
 
@@ -61,3 +63,38 @@ def test_a_recorder_starved_again_and_again_loses_nothing(drop_inprocess, tmp_pa
     assert len(stopped) >= 6, f"the recorder was stopped {len(stopped)} times, not 6 or more"
     assert _missing(out, int(res["cycles"])) == {}
     assert first_difference(out, drop_inprocess, TOPICS) is None
+
+
+def _copy(src: Path, dst: Path, skip=lambda m: False) -> Path:
+    """The bag at `src` written again to `dst`, without the messages `skip` picks."""
+    from edl_ros.bag import BagWriter, topics
+
+    w = BagWriter(dst)
+    for name, info in topics(src).items():
+        w.add_topic(name, info.msg_type)
+    for m in read_messages(src, None, decode=False):
+        if not skip(m):
+            w.write(m.topic, m.data, m.log_time_ns)
+    w.close()
+    return dst
+
+
+def test_a_short_recording_is_an_error_naming_the_stream(drop_inprocess, tmp_path):
+    """After a lock-step run the launcher counts every per-cycle stream of the bag against
+    truth/state (edl_bench.launcher.check_recording): the in-process drop passes, and the
+    same bag without two imu increments (what CI once recorded) fails, naming the stream
+    and both counts; the bag is left as it is."""
+    nodes = bench_nodes(load_scenario("drop"))
+    check_recording(_copy(drop_inprocess, tmp_path / "whole"), nodes)
+    imu = [m.log_time_ns for m in read_messages(drop_inprocess, ["/edl/imu/increment"])]
+    lost = set(imu[174:176])  # cycles 174 and 175, as CI lost them
+    short = _copy(
+        drop_inprocess,
+        tmp_path / "short",
+        lambda m: m.topic == "/edl/imu/increment" and m.log_time_ns in lost,
+    )
+    with pytest.raises(BenchError, match=r"truth/state has 1540 messages, but /edl/imu/incr"):
+        check_recording(short, nodes)
+    with pytest.raises(BenchError, match=r"/edl/imu/increment 1538 \("):
+        check_recording(short, nodes)
+    assert sum(1 for _ in read_messages(short, ["/edl/imu/increment"])) == 1538

@@ -46,7 +46,7 @@ def test_params_files_are_the_runs_with_waits_forever(tmp_path, capsys):
     env = (tmp_path / "env.sh").read_text()
     assert "export ROS_DOMAIN_ID=7" in env
     assert f"export FASTRTPS_DEFAULT_PROFILES_FILE={dds.LOOPBACK_PROFILE}" in env
-    progress = "--progress-topic /edl/truth/state"
+    progress = "--progress-of fsw_node,radar_node,sim_node"
     assert f"edl_recorder --bag-dir {tmp_path}/bag {progress} --ros-args" in printed
     assert printed.count(f"source {tmp_path}/env.sh && ") == 4
 
