@@ -102,8 +102,8 @@ READER_DEPTH = 10_000
 # writer repairs it, at its next heartbeat (3 s by default: about 1000 cycles of the bench
 # in lock-step). A producer waiting on another topic ran on meanwhile, and the writer's
 # history could lose that message for good: the likely cause of the 2 or 3 imu increments a
-# recorder stopped once for 4 s lost in about one run in ten under load, while truth/state,
-# the topic waited on, never lost one.
+# recorder stopped once for 4 s lost in 2 of 11 runs beside other bench tests, while
+# truth/state, the topic waited on, never lost one.
 PROGRESS_EVERY = 20
 
 
@@ -211,14 +211,20 @@ class Recorder(Node):
             if n is not None:
                 self._progress[topic] = n + 1
                 if (n + 1) % PROGRESS_EVERY == 0:
-                    self._publish_progress()
+                    self._publish_progress(changed_by=PROGRESS_EVERY)
 
         return cb
 
-    def _publish_progress(self) -> None:
+    def _publish_progress(self, changed_by: int = 0) -> None:
+        """Publish the slowest progress topic's count; with `changed_by`, only if it moved
+        on by that much since the last one published (about one message every
+        PROGRESS_EVERY cycles, however many progress topics)."""
         if self._progress_pub is not None:
-            self.progress_count = min(self._progress.values())
-            self._progress_msg.data = self.progress_count
+            n = min(self._progress.values())
+            if changed_by and n < self.progress_count + changed_by:
+                return
+            self.progress_count = n
+            self._progress_msg.data = n
             self._progress_pub.publish(self._progress_msg)
 
     def _on_clock_raw(self, data: bytes) -> None:
