@@ -20,7 +20,11 @@ EventsExecutor: a hundred imu increments, or every radar measurement from cycle 
 the end, in 5 of 6 runs (and with shared memory off, or its port health check at 60 s,
 still), while the nodes of the loop, never starved, had every one of them. With the
 wait-set executor none was lost, in 5 runs; tests/bench/test_recorder_stall.py stops it
-twelve times (on the EventsExecutor that failed in 2 of 3 runs).
+twelve times (on the EventsExecutor that failed in 2 of 3 runs). All that was while the
+sim waited on the recorder's truth/state progress alone. Since it waits on the slowest
+stream (edl_ros.recorder), the EventsExecutor recorder passed that test 3 runs of 3, and
+the wait-set one costs the bench about 15 % (x16.2 against x19.0): the README's speed
+section. Going back to the EventsExecutor here is left to be decided on more runs.
 The nodes of the loop keep the EventsExecutor: a message they lose would stall the
 lock-step with an error naming the topic, never pass unnoticed; a recorder's loss would.
 """

@@ -8,10 +8,13 @@ and reliable keep_last writers drop what a reader has not taken (without the wai
 a run whose recorder was never stopped.
 
 The recorder stopped again and again, for longer than a second each time, is the harder
-case: with rclpy's EventsExecutor it lost whole runs of messages of the streams it was not
-waited on for (a hundred imu increments, or radar measurements to the end of the run),
-though every node of the loop had them; it now spins the wait-set executor
-(edl_ros.executors). Run with EDL_RECORDER_EXECUTOR=events, the second test fails."""
+case. While the sim waited on its truth/state progress alone, a recorder on rclpy's
+EventsExecutor lost whole runs of messages of the streams it was not waited on for (a
+hundred imu increments, or radar measurements to the end of the run), though every node
+of the loop had them: the second test failed in 2 of 3 runs. Now the sim waits on the
+recorder's slowest every-cycle stream (edl_ros.recorder), and the recorder spins the
+wait-set executor (edl_ros.executors); with EDL_RECORDER_EXECUTOR=events the second test
+passed 3 runs of 3 too."""
 
 from __future__ import annotations
 
