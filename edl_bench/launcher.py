@@ -35,8 +35,9 @@ and every node waits for one reader more (the bridge) before its first cycle.
 In lock-step the sim waits while the recorder is more than RECORDER_LAG cycles behind on
 the slowest of the streams the run's nodes publish every cycle (edl_ros.recorder: why the
 slowest), and once the recorder has closed the bag, every one of those streams must be in
-it as many times as truth/state (`check_recording`). A bag short of any is a BenchError
-naming the streams and their counts; the bag stays as recorded.
+it as many times as truth/state, and truth/state as many times as the sim published it
+(`check_recording`). A bag short of any is a BenchError naming the streams and their
+counts; the bag stays as recorded.
 """
 
 from __future__ import annotations
@@ -214,20 +215,26 @@ def run_bench(
         res = read_json(result_file)
         h.wait_exit([n for n in nodes if n != "sim_node"])
     if pacing[0] != "realtime":
-        check_recording(out, bench_nodes(spec))
+        check_recording(out, bench_nodes(spec), res.get("published"))
     return res
 
 
-def check_recording(out: Path, nodes: tuple[str, ...]) -> None:
+def check_recording(out: Path, nodes: tuple[str, ...], published: int | None = None) -> None:
     """Every stream the `nodes` publish each cycle is in the bag at `out` as many times as
-    truth/state (counted by reading the bag back), else a BenchError naming each short or
-    long stream with its count."""
+    truth/state (counted by reading the bag back), and truth/state as many times as the
+    sim `published` (its result's count, when given), else a BenchError naming each short
+    or long stream with its count."""
     try:
         counts = {name: info.count for name, info in bag_topics(out).items()}
     except BagReadError as exc:
         raise BenchError(f"the recording cannot be read back: {exc}") from None
     truth = by_name("truth/state").full
     want = counts.get(truth, 0)
+    if published is not None and want != published:
+        raise BenchError(
+            f"the recording in {out} is incomplete: sim_node published {published} {truth} "
+            f"messages, the bag has {want} (the bag is kept as recorded)"
+        )
     off = {t: counts.get(t, 0) for t in per_cycle(nodes) if counts.get(t, 0) != want}
     if off:
         named = ", ".join(f"{t} {n}" for t, n in off.items())

@@ -33,7 +33,8 @@ cycle period and its jitter, and the sensor-to-command latency, and publishes th
 
 Parameters: the truth core's inputs (sim_node.inputs: files.<role>, cycle, max_time,
 substeps_*, locate_taut, parachute_model), the common ones (edl_ros.node), stall_timeout
-[s], result_file (JSON with the finish reason and timing, for the launcher), command_topic
+[s], result_file (JSON with the finish reason, timing and, in lock-step, the
+truth/state messages published, for the launcher), command_topic
 (fsw/command, or fault/command behind fault_node in a run with a fault plan),
 recorder_lag (lock-step: cycles the recorder may be behind; 0: no wait).
 """
@@ -259,6 +260,7 @@ class SimNode(EdlNode):
         self.result = {
             "finish_reason": sim.finish_reason,
             "cycles": sim.cycle,
+            "published": self.n_published,
             "sim_time_s": sim.t,
             "sim_start_s": self.t_start,
             "wall_time_s": wall,

@@ -101,3 +101,19 @@ def test_a_short_recording_is_an_error_naming_the_stream(drop_inprocess, tmp_pat
     with pytest.raises(BenchError, match=r"/edl/imu/increment 1538 \("):
         check_recording(short, nodes)
     assert sum(1 for _ in read_messages(short, ["/edl/imu/increment"])) == 1538
+
+
+def test_a_recording_short_on_every_stream_is_an_error_by_the_sims_count(drop_inprocess, tmp_path):
+    """A bag whose every stream ends early passes the per-stream count, so the launcher
+    also holds truth/state to the count the sim published (its result's `published`): the
+    drop without its last three cycles passes without it and fails with it, naming both."""
+    nodes = bench_nodes(load_scenario("drop"))
+    times = sorted({m.log_time_ns for m in read_messages(drop_inprocess, TOPICS[:1])})
+    cut = times[-3]
+    short = _copy(drop_inprocess, tmp_path / "short", lambda m: m.log_time_ns >= cut)
+    check_recording(short, nodes)
+    check_recording(short, nodes, published=1537)
+    with pytest.raises(BenchError, match=r"sim_node published 1540 /edl/truth/state messages"):
+        check_recording(short, nodes, published=1540)
+    with pytest.raises(BenchError, match=r"the bag has 1537 \("):
+        check_recording(short, nodes, published=1540)
