@@ -16,9 +16,10 @@ so far, on the slowest of the streams the node publishes every cycle: the player
 fast as the node answers, and a recorder starved for a few seconds would otherwise fall
 more than the writers' history (keep_last 1000) behind, and the node's reliable writers
 would drop what it had not yet taken.
-After the last cycle it waits for the commands to come back (or
-for `timeout` s without progress), publishes sim/status FINISHED (transient local: the
-node exits on it) and writes a JSON result. Started and watched by edl_bench.replay
+After the last cycle it waits for the commands to come back (or for `timeout` s without
+progress), and for the recorder, if it waits on one, to have taken them all (as sim_node
+does at the end: sim_node.node), publishes sim/status FINISHED (transient local: the node
+exits on it) and writes a JSON result. Started and watched by edl_bench.replay
 (through edl_bench.harness).
 """
 
@@ -82,6 +83,17 @@ class Player(EdlNode):
             self.spin_once(timeout_sec=0.01)
         return True
 
+    def _wait_recorder(self, timeout: float) -> None:
+        """Spin until the recorder has taken every command's cycle on the node's slowest
+        stream, or `timeout` s pass without its progress (sim_node.node: why at the end)."""
+        seen, t = self.recorded, time.monotonic()
+        while self.recorded < self.n_cmd:
+            if self.recorded > seen:
+                seen, t = self.recorded, time.monotonic()
+            elif time.monotonic() - t > timeout:
+                return
+            self.spin_once(timeout_sec=0.01)
+
     def run(self) -> int:
         self.wait_for_peers(
             {
@@ -110,6 +122,8 @@ class Player(EdlNode):
         last = self.inputs[fed - 1].cycle if fed else -1
         self.t_progress = time.monotonic()
         complete = not stalled and self._wait(last, END_IDLE)
+        if self.s_rec is not None and not stalled:
+            self._wait_recorder(self.args.timeout)
         self.p_status.publish(self._status(fed, stalled))
         end = time.monotonic() + 1.0
         while time.monotonic() < end:

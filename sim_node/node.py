@@ -17,7 +17,12 @@ on the slowest of the streams published every cycle (it reports that count on
 recorder/progress: edl_ros.recorder, which says why the slowest): a lock-step
 runs as fast as its nodes answer, and a recorder starved for seconds on a loaded machine
 would otherwise fall more than the streams' writer history (keep_last 1000) behind, and the
-reliable writers would drop what it had not yet taken.
+reliable writers would drop what it had not yet taken. After the last cycle it waits until
+the recorder has taken every cycle of every such stream (up to stall_timeout without
+progress) before it publishes FINISHED and the nodes exit: a stream held back by a message
+the transport dropped is repaired only at its writer's next heartbeat (up to 3 s), and a
+run that ended first lost its last cycles (every radar measurement from cycle 1172 of the
+drop's 1540, with the recorder stopped twelve times for 1.5 s).
 
 Real time (`pacing: realtime`, `rate` R): cycle k starts at wall time t0 + k dt / R; the
 sim publishes it, gives the flight software until the next cycle's start for command k,
@@ -34,7 +39,8 @@ cycle period and its jitter, and the sensor-to-command latency, and publishes th
 Parameters: the truth core's inputs (sim_node.inputs: files.<role>, cycle, max_time,
 substeps_*, locate_taut, parachute_model), the common ones (edl_ros.node), stall_timeout
 [s], result_file (JSON with the finish reason, timing and, in lock-step, the
-truth/state messages published, for the launcher), command_topic
+truth/state messages published and the cycles held for the recorder, with the time
+held, for the launcher), command_topic
 (fsw/command, or fault/command behind fault_node in a run with a fault plan),
 recorder_lag (lock-step: cycles the recorder may be behind; 0: no wait).
 """
@@ -120,6 +126,7 @@ class SimNode(EdlNode):
         if not 0 <= self.recorder_lag < 1000:
             raise ValueError(f"recorder_lag {self.recorder_lag}: 0..999 (writers keep 1000)")
         self.n_published = self.recorded = 0
+        self.recorder_holds, self.recorder_wait_s = 0, 0.0  # cycles held for it, and how long
         self.s_rec = self.recorder_progress(self._on_rec) if self.recorder_lag else None
         self.result = {"finish_reason": "interrupted"}
         rig = getattr(self, "checkpoint_manifest", {}).get("rig", {})
@@ -134,18 +141,26 @@ class SimNode(EdlNode):
     def _on_rec(self, n: int) -> None:
         self.recorded = max(self.recorded, n)
 
-    def _wait_recorder(self) -> bool:
-        """Spin until the recorder is at most recorder_lag truth messages behind; False if
-        it makes no progress within stall_timeout."""
-        deadline = time.monotonic() + self.stall_timeout
+    def _wait_recorder(self, lag: int | None = None) -> bool:
+        """Spin until the recorder is at most `lag` (recorder_lag) cycles behind on its
+        slowest stream; False if it makes no progress within stall_timeout."""
+        lag = self.recorder_lag if lag is None else lag
+        if self.recorded >= self.n_published - lag:
+            return True
+        t0 = time.monotonic()
+        deadline = t0 + self.stall_timeout
         seen = self.recorded
-        while self.recorded < self.n_published - self.recorder_lag:
-            if self.recorded > seen:
-                seen, deadline = self.recorded, time.monotonic() + self.stall_timeout
-            elif time.monotonic() > deadline:
-                return False
-            self.spin_once(timeout_sec=0.01)
-        return True
+        self.recorder_holds += 1
+        try:
+            while self.recorded < self.n_published - lag:
+                if self.recorded > seen:
+                    seen, deadline = self.recorded, time.monotonic() + self.stall_timeout
+                elif time.monotonic() > deadline:
+                    return False
+                self.spin_once(timeout_sec=0.01)
+            return True
+        finally:
+            self.recorder_wait_s += time.monotonic() - t0
 
     def _status(self, state: int, detail: str) -> None:
         s = self.sim
@@ -256,11 +271,18 @@ class SimNode(EdlNode):
             for old in [c for c in self.commands if c < sim.cycle]:
                 del self.commands[old]
         wall = time.perf_counter() - t0
+        if self.recorder_lag and not self._wait_recorder(0):
+            self.get_logger().warning(
+                f"the recorder has {self.recorded} of {self.n_published} cycles on its slowest "
+                f"stream after {self.stall_timeout:.1f} s without progress; finishing"
+            )
         self._status(Status.FINISHED, sim.finish_reason)
         self.result = {
             "finish_reason": sim.finish_reason,
             "cycles": sim.cycle,
             "published": self.n_published,
+            "recorder_holds": self.recorder_holds,
+            "recorder_wait_s": self.recorder_wait_s,
             "sim_time_s": sim.t,
             "sim_start_s": self.t_start,
             "wall_time_s": wall,
