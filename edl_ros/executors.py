@@ -13,20 +13,24 @@ Both run the callbacks in the spinning thread, one at a time, so the lock-step o
 the recorded bytes are the same with either (tests/bench).
 
 The recorder is the exception: it spins the wait-set executor whatever EDL_EXECUTOR says
-(`EDL_RECORDER_EXECUTOR`, default `single`, overrides it for the recorder alone). A
-recorder starved for more than about a second at a time (stopped with SIGSTOP for 1.5 s
-every 1.6 s through a drop on the bench) lost whole runs of messages with the
+(`EDL_RECORDER_EXECUTOR`, default `single`, overrides it for the recorder alone); after
+each wake it takes what its subscriptions hold directly and pauses (a third of the CPU
+it took woken for every message: edl_ros.recorder, at DRAIN_LIMIT). Why the wait-set
+executor: a recorder starved for more than about a second at a time (stopped with SIGSTOP
+for 1.5 s every 1.6 s through a drop on the bench) lost whole runs of messages with the
 EventsExecutor: a hundred imu increments, or every radar measurement from cycle 1058 to
 the end, in 5 of 6 runs (and with shared memory off, or its port health check at 60 s,
 still), while the nodes of the loop, never starved, had every one of them. With the
 wait-set executor none was lost, in 5 runs; tests/bench/test_recorder_stall.py stops it
-twelve times (on the EventsExecutor that failed in 2 of 3 runs). All that was while the
-sim waited on the recorder's truth/state progress alone. Since it waits on the slowest
-stream (edl_ros.recorder), the EventsExecutor recorder passed that test 3 runs of 3, and
-the wait-set one costs the bench about 15 % (x16.2 against x19.0): the README's speed
-section. Going back to the EventsExecutor here is left to be decided on more runs.
-The nodes of the loop keep the EventsExecutor: a message they lose would stall the
-lock-step with an error naming the topic, never pass unnoticed; a recorder's loss would.
+twelve times. That was while the sim waited on the recorder's truth/state progress
+alone; it now waits on the slowest stream (edl_ros.recorder), and the EventsExecutor
+recorder still failed that test in 2 of 12 runs alone (one of them lacked 42 radar
+measurements, 1498 of 1540; none failed in 6 runs beside three other bench test files on
+two workers), where the reader's history (10000) cannot have overflowed. So the loss is
+the EventsExecutor's, whatever its mechanism, and the recorder keeps the wait-set
+executor. The nodes of the loop keep the EventsExecutor: a message they lose would stall
+the lock-step with an error naming the topic; one the recorder lost would fail the run
+after it (edl_bench.launcher.check_recording), but the bag would be short.
 """
 
 from __future__ import annotations

@@ -33,6 +33,7 @@ import argparse
 import importlib
 import json
 import sys
+import time
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -105,6 +106,23 @@ READER_DEPTH = 10_000
 # recorder stopped once for 4 s lost in 2 of 11 runs beside other bench tests, while
 # truth/state, the topic waited on, never lost one.
 PROGRESS_EVERY = 20
+
+# How the recorder spins (spin_until_shutdown, on the wait-set executor): the executor
+# wakes it on the first message to arrive; it then takes what every subscription holds
+# directly (Recorder.drain: at most DRAIN_LIMIT, round the subscriptions one message of
+# each in turn, as the wait-set executor goes, so no stream waits behind another's
+# backlog), and after a wake that found messages it pauses BATCH_S, so that the next
+# wake finds a few lock-step cycles' messages waiting. The wait-set executor rebuilds its
+# wait set in Python for every callback it runs, and a lock-step cycle brings about a
+# dozen messages on as many topics, one at a time: woken for each, the recorder took 1.9-
+# 2.1 ms of CPU a cycle through the nominal on the bench, more than any node of the loop
+# (sim_node 1.3, fsw_node 1.1, radar_node 0.6), on two cores; with the direct takes alone
+# as much (one message waits at each wake), with the pause 0.68-0.69 ms, and `edl
+# benchmark bench` went from x18.7-x20.5 to x18.9-x26.2 (paired 1.01, 1.28, 1.24). The
+# pause holds nothing back: the recorder stays a couple of cycles behind, far inside
+# the sim's RECORDER_LAG (edl_bench.launcher), and its progress goes out as before.
+DRAIN_LIMIT = 1000
+BATCH_S = 0.005  # [s] wall-clock pause after a wake that found messages
 
 
 def reader_qos(q: QosSpec) -> QosSpec:
@@ -179,6 +197,7 @@ class Recorder(Node):
             )
             for name, mtype, q, cls in entries
         ]
+        self._drained = list(self._subs)  # the subscriptions drain() takes from
         if self._clock_topic_name not in {e[0] for e in entries}:
             # only for timing; best effort matches reliable and best-effort publishers
             qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
@@ -188,6 +207,7 @@ class Recorder(Node):
                     clock_cls, self._clock_topic_name, self._on_clock_raw, qos, raw=True
                 )
             )
+            self._drained.append(self._subs[-1])
         if self._progress:
             missing = sorted(set(self._progress) - {e[0] for e in entries})
             if missing:
@@ -214,6 +234,24 @@ class Recorder(Node):
                     self._publish_progress(changed_by=PROGRESS_EVERY)
 
         return cb
+
+    def drain(self, limit: int = DRAIN_LIMIT) -> int:
+        """Take and record what the subscriptions hold, one message of each in turn (every
+        stream's own order kept), until none holds one or `limit` are taken; returns how
+        many were taken."""
+        n, subs = 0, self._drained
+        while n < limit:
+            got = 0
+            for sub in subs:
+                with sub.handle:
+                    info = sub.handle.take_message(sub.msg_type, True)
+                if info is not None:
+                    sub.callback(info[0])
+                    got += 1
+            if not got:
+                break
+            n += got
+        return n
 
     def _publish_progress(self, changed_by: int = 0) -> None:
         """Publish the slowest progress topic's count; with `changed_by`, only if it moved
@@ -276,9 +314,14 @@ def spin_until_shutdown(rec: Recorder, period_s: float = 0.05) -> None:
     ex = None
     try:
         # the wait-set executor unless told otherwise: why, in edl_ros.executors
-        ex = executors.for_node(rec, executors.recorder_kind())
+        which = executors.recorder_kind()
+        ex = executors.for_node(rec, which)
         while rclpy.ok() and not rec.shutdown_requested:
             ex.spin_once(timeout_sec=period_s)
+            # woken by the first message: the rest taken directly, then a pause so that
+            # the next wake finds a few cycles' messages waiting (DRAIN_LIMIT: why)
+            if which == "single" and rec.drain():
+                time.sleep(BATCH_S)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
