@@ -310,6 +310,11 @@ def run_bench(scenario: str = "nominal") -> dict:
         "inprocess_ratio": ip["sim_time_s"] / ip["wall_time_s"],
         "bench_ratio": bn["sim_time_s"] / bn["wall_time_s"],
         "bench_ms_per_cycle": bn["wall_time_s"] / bn["cycles"] * 1e3,
+        "bench_cpu_ms_per_cycle": {
+            n: c / bn["cycles"] * 1e3 for n, c in sorted(bn.get("cpu_s", {}).items())
+        },
+        "bench_recorder_holds": bn.get("recorder_holds", 0),
+        "bench_recorder_wait_s": bn.get("recorder_wait_s", 0.0),
     }
 
 
@@ -327,6 +332,16 @@ def main_bench() -> int:
         f"  ROS 2 bench, lock-step: {r['bench_lockstep_wall_s']:.1f} s wall "
         f"({r['bench_ms_per_cycle']:.2f} ms per cycle; {r['bench_total_wall_s']:.1f} s with "
         f"start-up and teardown) -> x{r['bench_ratio']:.1f} faster than real time"
+    )
+    cpu = r["bench_cpu_ms_per_cycle"]
+    print(
+        "  CPU per cycle on the bench: "
+        + ", ".join(f"{n} {c:.2f} ms" for n, c in cpu.items())
+        + f" (sum {sum(cpu.values()):.2f} ms on {os.cpu_count()} cores)"
+    )
+    print(
+        f"  the sim held {r['bench_recorder_holds']} cycles for the recorder "
+        f"({r['bench_recorder_wait_s']:.2f} s)"
     )
     print(f"{r['bench_ratio']:.2f}")
     return 0

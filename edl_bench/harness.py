@@ -36,6 +36,7 @@ from edl_ros.topics import NAMESPACE, Topic
 
 DOMAIN_LOCK_DIR = Path(tempfile.gettempdir()) / "edl-bench-domains"
 BIN = Path(sys.executable).parent
+_CLK_TCK = os.sysconf("SC_CLK_TCK")  # the /proc stat fields' clock ticks per second
 WATCH_S = 0.05  # [s] wall time between the harness's rounds over its processes
 WATCH_FAULT_S = 0.005  # [s] the same with process faults to act on (a cycle at x3 is 17 ms)
 
@@ -88,6 +89,7 @@ class Proc:
     ):
         self.name = name
         self.cmd = cmd
+        self.cpu_s = 0.0  # CPU time [s] last read (_read_cpu)
         self.log_path = log_dir / f"{log_name or name}.log"
         self.log = open(self.log_path, "w")  # noqa: SIM115 - closed in stop()
         self.p = subprocess.Popen(
@@ -104,7 +106,20 @@ class Proc:
         return self.p.pid
 
     def poll(self) -> int | None:
+        if self.p.returncode is None:
+            self._read_cpu()
         return self.p.poll()
+
+    def _read_cpu(self) -> None:
+        """Note the process's CPU time so far (user + system, all its threads) from
+        /proc/<pid>/stat. Read before each reap: once it has exited and until it is
+        reaped, the file holds its final figure, so the last note is the whole run's."""
+        try:
+            stat = Path(f"/proc/{self.p.pid}/stat").read_text()
+        except OSError:
+            return
+        fields = stat[stat.rindex(")") + 2 :].split()
+        self.cpu_s = (int(fields[11]) + int(fields[12])) / _CLK_TCK
 
     def tail(self, n: int = 12) -> str:
         self.log.flush()
@@ -115,7 +130,7 @@ class Proc:
         return "\n".join(f"    {ln}" for ln in lines[-n:])
 
     def stop(self, sig: int = signal.SIGINT, timeout: float = 5.0) -> int:
-        if self.p.poll() is None:
+        if self.poll() is None:
             try:
                 os.killpg(self.p.pid, sig)
             except ProcessLookupError:

@@ -214,6 +214,8 @@ def run_bench(
             raise BenchError(f"{res['detail']}\n  sim_node log tail:\n{tail}") from None
         res = read_json(result_file)
         h.wait_exit([n for n in nodes if n != "sim_node"])
+    # each process's CPU time [s], up to its exit or stop (edl_bench.harness.Proc.cpu_s)
+    res["cpu_s"] = {name: p.cpu_s for name, p in h.procs.items()}
     if pacing[0] != "realtime":
         check_recording(out, bench_nodes(spec), res.get("published"))
     return res

@@ -14,11 +14,12 @@ hundred imu increments, or radar measurements to the end of the run), though eve
 of the loop had them: the second test failed in 2 of 3 runs. Now the sim waits on the
 recorder's slowest every-cycle stream (edl_ros.recorder), and the recorder spins the
 wait-set executor (edl_ros.executors); with EDL_RECORDER_EXECUTOR=events the second test
-passed 3 runs of 3 too."""
+still failed in 2 of 12 runs (one lacked 42 radar measurements)."""
 
 from __future__ import annotations
 
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -50,8 +51,17 @@ def _missing(bag: Path, n: int) -> dict[str, tuple]:
 def test_a_recorder_stopped_mid_run_loses_no_cycle(drop_inprocess, tmp_path):
     out = tmp_path / "bench"
     stopped = stop_once_recording(out, 4.0, min_bytes=200_000)
+    t0 = time.monotonic()
     res = run_bench(load_scenario("drop"), 0, out)
+    elapsed = time.monotonic() - t0
     assert stopped, "the recorder was never seen recording"
+    # the sim held the run for it (a 4 s stop is some 1500 cycles: more than the lag)
+    assert res["recorder_holds"] >= 1 and res["recorder_wait_s"] > 1.0, res
+    # each process's CPU time, read from /proc: some for each, none beyond two full cores
+    # through the whole run (a unit slip, ticks for seconds, would be 100 times off)
+    cpu = res["cpu_s"]
+    assert set(cpu) == {"recorder", "sim_node", "radar_node", "fsw_node"}, cpu
+    assert all(0.1 < c < 2 * elapsed for c in cpu.values()), (cpu, elapsed)
     assert _missing(out, int(res["cycles"])) == {}
     assert first_difference(out, drop_inprocess, TOPICS) is None
 
