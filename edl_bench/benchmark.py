@@ -315,6 +315,7 @@ def run_bench(scenario: str = "nominal") -> dict:
         },
         "bench_recorder_holds": bn.get("recorder_holds", 0),
         "bench_recorder_wait_s": bn.get("recorder_wait_s", 0.0),
+        "bench_recorder_end_wait_s": bn.get("recorder_end_wait_s", 0.0),
     }
 
 
@@ -341,7 +342,8 @@ def main_bench() -> int:
     )
     print(
         f"  the sim held {r['bench_recorder_holds']} cycles for the recorder "
-        f"({r['bench_recorder_wait_s']:.2f} s)"
+        f"({r['bench_recorder_wait_s']:.2f} s), and {r['bench_recorder_end_wait_s']:.2f} s "
+        "after the last for its last messages"
     )
     print(f"{r['bench_ratio']:.2f}")
     return 0

@@ -120,7 +120,10 @@ PROGRESS_EVERY = 20
 # as much (one message waits at each wake), with the pause 0.68-0.69 ms, and `edl
 # benchmark bench` went from x18.7-x20.5 to x18.9-x26.2 (paired 1.01, 1.28, 1.24). The
 # pause holds nothing back: the recorder stays a couple of cycles behind, far inside
-# the sim's RECORDER_LAG (edl_bench.launcher), and its progress goes out as before.
+# the sim's RECORDER_LAG (edl_bench.launcher), and its progress goes out as before, and
+# also whenever a wake finds nothing more waiting: at a run's end the sim waits for the
+# last count (sim_node.node), which would otherwise wait for the next flush, 0.5 s on
+# average.
 DRAIN_LIMIT = 1000
 BATCH_S = 0.005  # [s] wall-clock pause after a wake that found messages
 
@@ -320,8 +323,12 @@ def spin_until_shutdown(rec: Recorder, period_s: float = 0.05) -> None:
             ex.spin_once(timeout_sec=period_s)
             # woken by the first message: the rest taken directly, then a pause so that
             # the next wake finds a few cycles' messages waiting (DRAIN_LIMIT: why)
-            if which == "single" and rec.drain():
+            if which != "single":
+                continue
+            if rec.drain():
                 time.sleep(BATCH_S)
+            else:  # nothing more waiting (the streams idle, as at a run's end): report
+                rec._publish_progress(changed_by=1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -127,6 +127,7 @@ class SimNode(EdlNode):
             raise ValueError(f"recorder_lag {self.recorder_lag}: 0..999 (writers keep 1000)")
         self.n_published = self.recorded = 0
         self.recorder_holds, self.recorder_wait_s = 0, 0.0  # cycles held for it, and how long
+        self.recorder_end_wait_s = 0.0  # after the last cycle, for its last messages
         self.s_rec = self.recorder_progress(self._on_rec) if self.recorder_lag else None
         self.result = {"finish_reason": "interrupted"}
         rig = getattr(self, "checkpoint_manifest", {}).get("rig", {})
@@ -143,14 +144,17 @@ class SimNode(EdlNode):
 
     def _wait_recorder(self, lag: int | None = None) -> bool:
         """Spin until the recorder is at most `lag` (recorder_lag) cycles behind on its
-        slowest stream; False if it makes no progress within stall_timeout."""
+        slowest stream; False if it makes no progress within stall_timeout. A wait within
+        the run counts in recorder_holds and recorder_wait_s, the one at the end (lag 0)
+        in recorder_end_wait_s."""
+        end = lag == 0
         lag = self.recorder_lag if lag is None else lag
         if self.recorded >= self.n_published - lag:
             return True
         t0 = time.monotonic()
         deadline = t0 + self.stall_timeout
         seen = self.recorded
-        self.recorder_holds += 1
+        self.recorder_holds += not end
         try:
             while self.recorded < self.n_published - lag:
                 if self.recorded > seen:
@@ -160,7 +164,10 @@ class SimNode(EdlNode):
                 self.spin_once(timeout_sec=0.01)
             return True
         finally:
-            self.recorder_wait_s += time.monotonic() - t0
+            if end:
+                self.recorder_end_wait_s += time.monotonic() - t0
+            else:
+                self.recorder_wait_s += time.monotonic() - t0
 
     def _status(self, state: int, detail: str) -> None:
         s = self.sim
@@ -283,6 +290,7 @@ class SimNode(EdlNode):
             "published": self.n_published,
             "recorder_holds": self.recorder_holds,
             "recorder_wait_s": self.recorder_wait_s,
+            "recorder_end_wait_s": self.recorder_end_wait_s,
             "sim_time_s": sim.t,
             "sim_start_s": self.t_start,
             "wall_time_s": wall,
