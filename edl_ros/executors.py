@@ -23,14 +23,18 @@ the end, in 5 of 6 runs (and with shared memory off, or its port health check at
 still), while the nodes of the loop, never starved, had every one of them. With the
 wait-set executor none was lost, in 5 runs; tests/bench/test_recorder_stall.py stops it
 twelve times. That was while the sim waited on the recorder's truth/state progress
-alone; it now waits on the slowest stream (edl_ros.recorder), and the EventsExecutor
-recorder still failed that test in 2 of 12 runs alone (one of them lacked 42 radar
-measurements, 1498 of 1540; none failed in 6 runs beside three other bench test files on
-two workers), where the reader's history (10000) cannot have overflowed. So the loss is
-the EventsExecutor's, whatever its mechanism, and the recorder keeps the wait-set
-executor. The nodes of the loop keep the EventsExecutor: a message they lose would stall
-the lock-step with an error naming the topic; one the recorder lost would fail the run
-after it (edl_bench.launcher.check_recording), but the bag would be short.
+alone. Waiting on the slowest stream (edl_ros.recorder), the EventsExecutor recorder still
+failed that test in 2 of 12 runs alone (one lacked the last 42 radar measurements, 1498 of
+1540), and the wait-set one with its direct takes once (the radar measurements from cycle
+1172 to the end): a stream held back at the end of the run, the run over before its writer
+repaired it. Since the sim also waits at the end for the recorder's last messages
+(sim_node.node), both passed every run (6 of 6 and 4 of 4). The recorder keeps the
+wait-set executor with its direct takes: it costs less CPU than the EventsExecutor (0.84
+and 0.69 against 1.08 and 0.91 ms a cycle through the nominal on the bench, back to
+back; the wall time the same within the host's noise). The nodes of the loop keep the
+EventsExecutor: a message they lose would stall the lock-step with an error naming the
+topic; one the recorder lost would fail the run after it
+(edl_bench.launcher.check_recording), but the bag would be short.
 """
 
 from __future__ import annotations

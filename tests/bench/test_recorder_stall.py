@@ -12,9 +12,11 @@ case. While the sim waited on its truth/state progress alone, a recorder on rclp
 EventsExecutor lost whole runs of messages of the streams it was not waited on for (a
 hundred imu increments, or radar measurements to the end of the run), though every node
 of the loop had them: the second test failed in 2 of 3 runs. Now the sim waits on the
-recorder's slowest every-cycle stream (edl_ros.recorder), and the recorder spins the
-wait-set executor (edl_ros.executors); with EDL_RECORDER_EXECUTOR=events the second test
-still failed in 2 of 12 runs (one lacked 42 radar measurements)."""
+recorder's slowest every-cycle stream (edl_ros.recorder); even so, the second test failed
+in 2 of 12 runs with EDL_RECORDER_EXECUTOR=events and once on the wait-set executor, each
+time lacking the last cycles of one stream (42 radar measurements; those from cycle 1172
+on): held back at the end, the run over before its writer repaired it. Since the sim also
+waits at the end for the recorder's last messages (sim_node.node), both passed every run."""
 
 from __future__ import annotations
 
