@@ -241,7 +241,8 @@ class Recorder(Node):
     def drain(self, limit: int = DRAIN_LIMIT) -> int:
         """Take and record what the subscriptions hold, one message of each in turn (every
         stream's own order kept), until none holds one or `limit` are taken; returns how
-        many were taken."""
+        many were taken. Each take is rclpy's own, as its executors make it
+        (Subscription.handle.take_message; tests/bench/test_recorder_drain.py holds it)."""
         n, subs = 0, self._drained
         while n < limit:
             got = 0
@@ -332,6 +333,11 @@ def spin_until_shutdown(rec: Recorder, period_s: float = 0.05) -> None:
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        try:  # what arrived since the last wake (a SIGINT leaves no context to take with)
+            if ex is not None and which == "single":
+                rec.drain()
+        except Exception:  # noqa: BLE001 - the bag is closed below, whatever this raised
+            pass
         rec.close()
         if ex is not None:
             try:
