@@ -56,7 +56,7 @@ from edl_core.params import Opt, Qty, load, read_yaml
 from edl_core.rotation import norm
 
 from .config import EdlConfig, load_edl_config
-from .faults import FaultReporter, check_discrete, check_imu, check_radar
+from .faults import FaultReporter, check_discrete, check_imu_force, check_radar
 from .inputs import FswInputs
 from .mass import MassEstimate
 from .nav_solution import no_solution, solution
@@ -285,15 +285,21 @@ class FlightSoftware:
         bus_faults: list | tuple = (),
     ) -> FswOutput:
         """One flight-software cycle: of the inputs' cycle, or of `frame` (k, t)."""
-        given = [x for x in (imu, radar, discrete) if x is not None]
         if frame is not None:
             self.cycle, self.t = int(frame[0]), float(frame[1])
-        elif not given:
-            raise ValueError("FlightSoftware.step needs at least one input of the cycle")
         else:
             # the cycle's time from the first input with a finite one (a corrupt IMU
-            # sample must not corrupt the timers)
-            src = next((x for x in given if math.isfinite(x.t)), given[0])
+            # sample must not corrupt the timers), else from the first input
+            src = None
+            for x in (imu, radar, discrete):
+                if x is not None:
+                    if math.isfinite(x.t):
+                        src = x
+                        break
+                    if src is None:
+                        src = x
+            if src is None:
+                raise ValueError("FlightSoftware.step needs at least one input of the cycle")
             self.cycle, self.t = int(src.cycle), float(src.t)
         k, t = self.cycle, self.t
         faults, radar_ok, inp = self._inputs(imu, radar, discrete)
@@ -336,7 +342,8 @@ class FlightSoftware:
                 ),
             )
         p = self.p.nav
-        imu_ok, faults = check_imu(
+        # `sensed`: |dv| / dt of an accepted sample (NaN otherwise), as the check formed it
+        imu_ok, faults, sensed = check_imu_force(
             imu,
             k,
             self.last_imu_cycle,
@@ -353,20 +360,18 @@ class FlightSoftware:
         faults += f
         if self.last_t is not None:
             self.mass.burn(self.last_duty, t - self.last_t)
-        self.nav.mass = self.mass.mass
-        sensed = math.nan
+        nav = self.nav
+        nav.mass = self.mass.mass
         if imu_ok is not None:
             self.last_imu_cycle = imu_ok.cycle
             dv = np.asarray(imu_ok.delta_v, float)
-            self.nav.propagate(np.asarray(imu_ok.delta_angle, float), dv, imu_ok.t, imu_ok.dt)
-            if imu_ok.dt > 0.0:
-                sensed = norm(dv) / imu_ok.dt
-        self.nav.propagate(None, None, t, 0.0)  # dead-reckons only if behind t
+            nav.propagate(np.asarray(imu_ok.delta_angle, float), dv, imu_ok.t, imu_ok.dt)
+        if t - nav.t > nav.p.cycle_tolerance:  # as nav.propagate(None, None, t, 0.0)
+            nav.propagate(None, None, t, 0.0)  # dead-reckons the rest of the span
         self.radar_update = _no_update()
         if radar_ok is not None and radar_ok.powered and self.radar_power:
             self.radar_update = self.nav.update_radar(radar_ok)
         faults += self._radar_faults(radar_ok)
-        nav = self.nav
         h = nav.altitude()
         speed = norm(nav.v_rel())
         a = self.sound(nav.altitude_above_datum())
@@ -403,13 +408,17 @@ class FlightSoftware:
         if upd.altitude_accepted:
             self.last_good_radar = r
         faults = []
+        rejected = upd.altitude_rejected or upd.velocity_rejected or upd.reopened
+        lost = (r is None or not r.altitude_valid) and self.seq.fired(Ev.RADAR_LOCK)
+        if not (rejected or lost):
+            return faults  # the common cycle: nothing to say
         held = self.last_good_radar
         held_txt = (
             ""
             if held is None
             else (f"; holding last good altitude {held.altitude:.1f} m of cycle {held.cycle}")
         )
-        if upd.altitude_rejected or upd.velocity_rejected or upd.reopened:
+        if rejected:
             faults.append(
                 (
                     "radar_rejected",
@@ -417,8 +426,7 @@ class FlightSoftware:
                     f"{held_txt if upd.altitude_rejected else ''}",
                 )
             )
-        lost = r is None or not r.altitude_valid
-        if self.seq.fired(Ev.RADAR_LOCK) and lost:
+        if lost:
             why = "no output" if r is None else f"mode {r.mode}: {r.detail or 'invalid'}"
             faults.append(
                 (

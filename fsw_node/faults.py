@@ -59,38 +59,63 @@ def check_imu(
     """The IMU sample of cycle k, or None if missing or rejected (with why). `last_cycle`:
     the last IMU cycle used; `last_step`: the last cycle the core ran (a gap is reported
     only for cycles the core never ran: those it ran without IMU were reported then)."""
+    imu, faults, _ = check_imu_force(imu, k, last_cycle, cycle, max_f, max_w, last_step)
+    return imu, faults
+
+
+def check_imu_force(
+    imu: ImuSample | None,
+    k: int,
+    last_cycle: int | None,
+    cycle: float,
+    max_f: float,
+    max_w: float,
+    last_step: int | None = None,
+) -> tuple[ImuSample | None, list[Fault], float]:
+    """check_imu, and the sample's sensed specific force |dv| / dt [m/s^2] its range check
+    formed (NaN when the sample is rejected or has no interval): the flight software's
+    sensed acceleration, not formed twice."""
+    nan = math.nan
     if imu is None:
-        return None, [
-            (
-                "imu_missing",
-                f"no IMU sample for cycle {k}; dead-reckoning with the "
-                "last good rate and specific force",
-            )
-        ]
+        return (
+            None,
+            [
+                (
+                    "imu_missing",
+                    f"no IMU sample for cycle {k}; dead-reckoning with the "
+                    "last good rate and specific force",
+                )
+            ],
+            nan,
+        )
     if not imu.valid:
-        return None, [("imu_invalid", f"IMU flagged cycle {imu.cycle} invalid; dead-reckoning")]
+        why = f"IMU flagged cycle {imu.cycle} invalid; dead-reckoning"
+        return None, [("imu_invalid", why)], nan
     dv, da = imu.delta_v, imu.delta_angle
-    if _vec3(dv) and _vec3(da):  # the common case: float64 3-vectors, checked as floats
+    plain = _vec3(dv) and _vec3(da)  # the common case: float64 3-vectors, checked as floats
+    if plain:
         ok = _finite3(dv.tolist()) and _finite3(da.tolist()) and _finite(imu.dt, imu.t)
     elif np.shape(dv) != (3,) or np.shape(da) != (3,):
-        return None, [
-            ("imu_format", f"IMU cycle {imu.cycle}: increments are not 3-vectors; rejected")
-        ]
+        why = f"IMU cycle {imu.cycle}: increments are not 3-vectors; rejected"
+        return None, [("imu_format", why)], nan
     else:
         ok = _finite(dv, da, imu.dt, imu.t)
     if not ok:
-        return None, [
-            (
-                "imu_nan",
-                f"IMU cycle {imu.cycle} has a non-finite value "
-                f"(dv {np.asarray(imu.delta_v).tolist()}, dth "
-                f"{np.asarray(imu.delta_angle).tolist()}, dt {imu.dt}); rejected",
-            )
-        ]
+        return (
+            None,
+            [
+                (
+                    "imu_nan",
+                    f"IMU cycle {imu.cycle} has a non-finite value "
+                    f"(dv {np.asarray(imu.delta_v).tolist()}, dth "
+                    f"{np.asarray(imu.delta_angle).tolist()}, dt {imu.dt}); rejected",
+                )
+            ],
+            nan,
+        )
     if last_cycle is not None and imu.cycle <= last_cycle:
-        return None, [
-            ("imu_stale", f"IMU cycle {imu.cycle} not after the last used ({last_cycle}); rejected")
-        ]
+        why = f"IMU cycle {imu.cycle} not after the last used ({last_cycle}); rejected"
+        return None, [("imu_stale", why)], nan
     faults: list[Fault] = []
     ran = last_cycle if last_step is None else max(last_step, last_cycle or -1)
     # the first cycle the sample covers (a sample summed over several cycles by the input
@@ -104,22 +129,29 @@ def check_imu(
             )
         )
     if imu.dt == 0.0 and imu.cycle == 0:
-        return imu, faults  # the sample before the first interval: no increment yet
+        return imu, faults, nan  # the sample before the first interval: no increment yet
     if not 0.0 < imu.dt <= MAX_IMU_INTERVAL_CYCLES * cycle:
-        return None, faults + [("imu_dt", f"IMU interval {imu.dt} s out of range; rejected")]
-    dv, da = np.asarray(imu.delta_v, float), np.asarray(imu.delta_angle, float)
+        why = f"IMU interval {imu.dt} s out of range; rejected"
+        return None, faults + [("imu_dt", why)], nan
+    if not plain:
+        dv, da = np.asarray(dv, float), np.asarray(da, float)
     f, w = math.sqrt(float(dv @ dv)) / imu.dt, math.sqrt(float(da @ da)) / imu.dt
     if f > max_f or w > max_w:
-        return None, faults + [
-            (
-                "imu_range",
-                f"IMU cycle {imu.cycle}: specific force {f:.1f} "
-                f"m/s^2 (limit {max_f:.1f}) or rate {math.degrees(w):.1f} "
-                f"deg/s (limit {math.degrees(max_w):.1f}) implausible; "
-                "rejected, dead-reckoning",
-            )
-        ]
-    return imu, faults
+        return (
+            None,
+            faults
+            + [
+                (
+                    "imu_range",
+                    f"IMU cycle {imu.cycle}: specific force {f:.1f} "
+                    f"m/s^2 (limit {max_f:.1f}) or rate {math.degrees(w):.1f} "
+                    f"deg/s (limit {math.degrees(max_w):.1f}) implausible; "
+                    "rejected, dead-reckoning",
+                )
+            ],
+            nan,
+        )
+    return imu, faults, f
 
 
 def check_radar(

@@ -47,22 +47,48 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from edl_core import linalg
 from edl_core.contract import RadarOut
-from edl_core.rotation import (
-    cross,
-    dcm_from_quat,
-    norm,
-    normalized,
-    quat_from_rotvec,
-    quat_mul,
-    skew,
-)
+from edl_core.rotation import cross, dcm_from_quat, norm, normalized, skew
 
 from .config import NavParams, Uplink
 from .kernels import gravity_into, state_outputs, strapdown_step
 from .nav_state import NavState
 
 _I3 = np.eye(3)
+_I9 = np.eye(9)
+# Numerical threshold (not physical): below this rotation angle [rad] the series form of
+# the rotation-vector quaternion is used (as edl_core.rotation.quat_from_rotvec).
+_SMALL_ANGLE = 1e-8
+
+
+def _corrected(phi: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """normalized(quat_mul(quat_from_rotvec(phi), q)) (edl_core.rotation) in one call: the
+    attitude error phi [rad] (MCI) fed back into the scalar-last q. The same operations in
+    the same order: the norms from numpy's dot products, the rest on Python floats (the
+    IEEE operations numpy's scalars do); tests/unit/test_navigation.py holds it equal to
+    the chain bit for bit."""
+    a = math.sqrt(float(phi @ phi))
+    if a < _SMALL_ANGLE:
+        v = 0.5 * phi
+        d = math.sqrt(1.0 + float(v @ v))
+        v0, v1, v2 = v.tolist()
+        ax, ay, az, aw = v0 / d, v1 / d, v2 / d, 1.0 / d
+    else:
+        s = math.sin(0.5 * a) / a
+        p0, p1, p2 = phi.tolist()
+        ax, ay, az, aw = p0 * s, p1 * s, p2 * s, math.cos(0.5 * a)
+    bx, by, bz, bw = q.tolist()
+    n = np.array(
+        [
+            aw * bx + bw * ax + ay * bz - az * by,
+            aw * by + bw * ay + az * bx - ax * bz,
+            aw * bz + bw * az + ax * by - ay * bx,
+            aw * bw - ax * bx - ay * by - az * bz,
+        ]
+    )
+    n = n / math.sqrt(float(n @ n))
+    return -n if n[3] < 0.0 else n
 
 
 def gravity(r: np.ndarray, gm: float, req: float, j2: float) -> np.ndarray:
@@ -175,22 +201,22 @@ class Navigator:
         return self._Q
 
     # ------------------------------------------------------------------ radar
-    def _apply(self, H: np.ndarray, y: np.ndarray, Rm: np.ndarray) -> None:
+    def _apply(self, H: np.ndarray, y: np.ndarray, Rm: np.ndarray, S: np.ndarray) -> None:
+        """The update of a gated measurement; S = H P H^T + Rm, as _gated formed it."""
         P = self.P
-        S = H @ P @ H.T + Rm
-        K = P @ H.T @ np.linalg.inv(S)
+        K = P @ H.T @ linalg.inv(S)
         x = K @ y
-        IKH = np.eye(9) - K @ H
+        IKH = _I9 - K @ H
         self.P = IKH @ P @ IKH.T + K @ Rm @ K.T
         self.r = self.r + x[0:3]
         self.v = self.v + x[3:6]
-        self.q = normalized(quat_mul(quat_from_rotvec(x[6:9]), self.q))
+        self.q = _corrected(x[6:9], self.q)
 
     def _gated(
         self, kind: str, H: np.ndarray, y: np.ndarray, Rm: np.ndarray, out: RadarUpdate
     ) -> bool:
         S = H @ self.P @ H.T + Rm
-        d2 = float(y @ np.linalg.solve(S, y))
+        d2 = float(y @ linalg.solve(S, y))
         if d2 > self.p.gate_sigma**2 * len(y):
             self.rejections[kind] += 1
             # Reopen only while acquiring (never radar-aided: the IMU-only error may exceed
@@ -206,10 +232,11 @@ class Navigator:
                 out.detail += f"{kind} innovation {np.round(y, 2).tolist()} outside the gate; "
                 return False
             self._reopen()
+            S = H @ self.P @ H.T + Rm  # of the reopened covariance
             out.reopened = True
             out.detail += f"{kind} rejected {self.rejections[kind]} cycles: filter reopened; "
         self.rejections[kind] = 0
-        self._apply(H, y, Rm)
+        self._apply(H, y, Rm, S)
         return True
 
     def _reopen(self) -> None:

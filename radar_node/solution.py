@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from edl_core import linalg
 from edl_core.contract import RadarBeamOut
 
 from .geometry import altitude_from_range, altitude_range_slope
@@ -116,9 +117,9 @@ def solve(beams: list[RadarBeamOut], cos_nadir: np.ndarray, ground_radius: float
     y = np.array([beams[i].doppler_velocity for i in good])
     w, weighted = _weights([beams[i].doppler_sigma for i in good])
     N = D.T @ (w[:, None] * D)
-    s.velocity = np.linalg.solve(N, D.T @ (w * y))
+    s.velocity = linalg.solve(N, D.T @ (w * y))
     if weighted:
-        Ni = np.linalg.inv(N)
+        Ni = linalg.inv(N)
         s.velocity_sigma = math.sqrt(_max([Ni[0, 0], Ni[1, 1], Ni[2, 2]]))
     else:
         s.velocity_sigma = 0.0

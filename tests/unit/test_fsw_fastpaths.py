@@ -152,3 +152,46 @@ def test_cycle_inputs_and_radar_update_are_their_constructors(fsw):
     fsw.step(sim.imu(), radar.off(sim.cycle, sim.t), sim.discrete())
     inp = fsw.seq.inp
     assert list(vars(inp)) == [f.name for f in dataclasses.fields(SeqInputs)]
+
+
+@pytest.mark.parametrize(
+    "dv,dth,dt,cycle",
+    [
+        ([0.1, -0.2, 0.3], [1e-4, 2e-4, -3e-4], 0.05, 3),  # accepted
+        (np.array([0.1, -0.2, 0.3]), np.array([1e-4, 2e-4, -3e-4]), 0.05, 3),  # the fast path
+        ([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], 0.0, 0),  # the sample before the first interval
+        ([0.1, math.nan, 0.3], [1e-4, 2e-4, -3e-4], 0.05, 3),  # rejected: NaN
+        ([500.0, 0.0, 0.0], [0.0, 0.0, 0.0], 0.05, 3),  # rejected: out of range
+        ([0.1, -0.2, 0.3], [1e-4, 2e-4, -3e-4], 1.0, 3),  # rejected: interval too long
+    ],
+)
+def test_the_checks_specific_force_is_the_sensed_acceleration(dv, dth, dt, cycle):
+    """check_imu_force gives check_imu's verdict and, for an accepted sample with an
+    interval, |dv| / dt as the flight software formed it before (norm(dv) / dt), else NaN."""
+    from edl_core.rotation import norm
+    from fsw_node.faults import check_imu_force
+
+    args = (cycle, None if cycle == 0 else cycle - 1, 0.05, 300.0, 5.0, cycle - 1)
+    imu = ImuSample(cycle, 0.05 * cycle, dt, dv, dth)
+    got, faults, f = check_imu_force(imu, *args)
+    want, want_faults = check_imu(imu, *args)
+    assert (got is want) and faults == want_faults
+    if got is not None and got.dt > 0.0:
+        assert f == norm(np.asarray(got.delta_v, float)) / got.dt
+    else:
+        assert math.isnan(f)
+
+
+def test_a_step_takes_its_cycle_from_the_first_input_with_a_finite_time():
+    from edl_core.contract import DiscreteSample
+
+    f = cores.make_fsw(load_scenario("nominal"), 0)
+    bad = ImuSample(0, math.nan, 0.0, np.zeros(3), np.zeros(3))
+    disc = DiscreteSample(0, 0.0, [False, False, False], False, True, False)
+    f.step(bad, None, disc)
+    assert (f.cycle, f.t) == (0, 0.0)  # from the discretes: the IMU's time is NaN
+    f2 = cores.make_fsw(load_scenario("nominal"), 0)
+    f2.step(ImuSample(0, math.nan, 0.0, np.zeros(3), np.zeros(3)), None, None)
+    assert f2.cycle == 0 and math.isnan(f2.t)  # none finite: the first input's
+    with pytest.raises(ValueError, match="at least one input"):
+        f2.step(None, None, None)

@@ -388,3 +388,34 @@ def test_a_wrong_velocity_before_the_altitude_qualifies_never_reopens_the_filter
         assert upd.velocity_accepted and not upd.reopened, i
     assert nav.radar_qualified
     assert np.linalg.norm(nav.v_rel() - v_rel) < 0.5
+
+
+def _apply_as_before(nav: Navigator, H, y, Rm):
+    """The measurement update as numpy's wrappers and the rotation module's chain formed
+    it before edl_core.linalg and navigation._corrected (the reference of the next test)."""
+    from edl_core.rotation import normalized
+
+    P = nav.P
+    S = H @ P @ H.T + Rm
+    K = P @ H.T @ np.linalg.inv(S)
+    x = K @ y
+    IKH = np.eye(9) - K @ H
+    P1 = IKH @ P @ IKH.T + K @ Rm @ K.T
+    return P1, nav.r + x[0:3], nav.v + x[3:6], normalized(quat_mul(quat_from_rotvec(x[6:9]), nav.q))
+
+
+@pytest.mark.parametrize("scale", [1.0, 1e-9, 1e-12])  # the last two: the small-angle series
+def test_the_measurement_update_is_the_numpy_form_bit_for_bit(scale):
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        nav = _nav([R0, 0.0, 0.0], [0.0, -50.0, 0.0], q=rng.standard_normal(4))
+        A = rng.standard_normal((9, 9))
+        nav.P = A @ A.T * scale + np.eye(9) * 1e-3 * scale
+        m = int(rng.integers(1, 4))
+        H = rng.standard_normal((m, 9))
+        y = rng.standard_normal(m) * scale
+        Rm = np.eye(m) * rng.uniform(0.1, 10.0) * scale
+        want = _apply_as_before(nav, H, y, Rm)
+        nav._apply(H, y, Rm, H @ nav.P @ H.T + Rm)
+        for got, ref in zip((nav.P, nav.r, nav.v, nav.q), want, strict=True):
+            assert got.tobytes() == ref.tobytes()
