@@ -16,23 +16,31 @@ recorder's slowest every-cycle stream (edl_ros.recorder); even so, the second te
 in 2 of 12 runs with EDL_RECORDER_EXECUTOR=events and once on the wait-set executor, each
 time lacking the last cycles of one stream (42 radar measurements; those from cycle 1172
 on): held back at the end, the run over before its writer repaired it. Since the sim also
-waits at the end for the recorder's last messages (sim_node.node), both passed every run."""
+waits at the end for the recorder's last messages (sim_node.node), both passed every run.
+A third test makes that end case certain rather than likely: a /clock watcher on the
+bench's domain stops the recorder in the sim's last 300 cycles, so the run always ends
+with it stopped (without the end wait, the bag was 126 radar measurements, or 299
+clocks, short)."""
 
 from __future__ import annotations
 
+import json
+import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
 import pytest
 
 from edl_bench.compare import first_difference
+from edl_bench.harness import bench_env
 from edl_bench.launcher import BenchError, bench_nodes, check_recording, run_bench
 from edl_bench.scenario import load_scenario
 from edl_ros.bag import read_messages
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from _recorder_stop import stop_once_recording, stop_repeatedly  # noqa: E402
+from _recorder_stop import recorder_pid, stop_once_recording, stop_repeatedly  # noqa: E402
 
 TOPICS = [
     f"/edl/{t}"
@@ -76,6 +84,107 @@ def test_a_recorder_starved_again_and_again_loses_nothing(drop_inprocess, tmp_pa
     stopped = stop_repeatedly(out, 1.5, 0.1, 12)
     res = run_bench(load_scenario("drop"), 0, out)
     assert len(stopped) >= 6, f"the recorder was stopped {len(stopped)} times, not 6 or more"
+    assert _missing(out, int(res["cycles"])) == {}
+    assert first_difference(out, drop_inprocess, TOPICS) is None
+
+
+# A participant on the bench's domain that stops the recorder (pid argv[2]) for argv[3]
+# seconds once /clock reaches the stamp argv[1], and prints what it did as one JSON line.
+_CLOCK_WATCH = r"""
+import json, os, signal, sys, time
+import rclpy
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+
+at_ns, pid, seconds = int(sys.argv[1]), int(sys.argv[2]), float(sys.argv[3])
+rclpy.init()
+node = rclpy.create_node("end_wait_watch")
+seen = []
+node.create_subscription(
+    Clock, "/clock", lambda m: seen.append(m.clock.sec * 10**9 + m.clock.nanosec),
+    QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT),
+)
+got = {"stopped_at_ns": None, "first_ns": None}
+end = time.monotonic() + 120.0
+while time.monotonic() < end:
+    rclpy.spin_once(node, timeout_sec=0.002)
+    if seen and got["first_ns"] is None:
+        got["first_ns"] = seen[0]
+    if seen and max(seen) >= at_ns:
+        os.kill(pid, signal.SIGSTOP)
+        got["stopped_at_ns"] = max(seen)
+        time.sleep(seconds)
+        os.kill(pid, signal.SIGCONT)
+        break
+print(json.dumps(got), flush=True)
+"""
+
+
+def _stop_near_the_end(out: Path, at_ns: int, seconds: float) -> dict:
+    """In a thread: once the recorder writing to `out` runs, start a /clock watcher with its
+    DDS domain (read from /proc) that stops it for `seconds` when the sim's clock reaches
+    `at_ns`. Returns the watcher's report (filled when it is done) and the thread."""
+    got: dict = {}
+
+    def run() -> None:
+        deadline = time.monotonic() + 120.0
+        pid = None
+        while pid is None and time.monotonic() < deadline:
+            pid = recorder_pid(out)
+            time.sleep(0.01)
+        if pid is None:
+            return
+        environ = Path(f"/proc/{pid}/environ").read_bytes().decode().split("\0")
+        env = dict(x.split("=", 1) for x in environ if "=" in x)
+        w = subprocess.run(
+            [sys.executable, "-c", _CLOCK_WATCH, str(at_ns), str(pid), str(seconds)],
+            env=bench_env(int(env["ROS_DOMAIN_ID"])),
+            capture_output=True,
+            text=True,
+            timeout=150,
+        )
+        got.update(json.loads(w.stdout.strip().splitlines()[-1]) if w.returncode == 0 else {})
+        got["watch_rc"], got["watch_err"] = w.returncode, w.stderr[-2000:]
+
+    def guarded() -> None:
+        try:
+            run()
+        except Exception as exc:  # reported by the test's assertion, not lost in the thread
+            got["error"] = repr(exc)
+
+    th = threading.Thread(target=guarded, daemon=True)
+    th.start()
+    got["thread"] = th
+    return got
+
+
+# Cycles before the end at which the recorder is stopped: fewer than the launcher's
+# recorder_lag (400: the sim would hold within the run instead), with room for the
+# watcher's latency on a loaded machine (300 cycles are 0.6-1 s of a lock-step here).
+_END_CYCLES = 300
+
+
+def test_a_recorder_stopped_in_the_last_cycles_holds_the_end_of_the_run(drop_inprocess, tmp_path):
+    """The recorder stopped for 3 s from the sim's last 300 cycles on (fewer than the lag
+    that holds the run): the sim reaches its last cycle meanwhile and must wait there,
+    before FINISHED, for the recorder's last messages (sim_node.node); without that wait
+    the nodes exit while it is stopped and the messages it had not taken are lost (seen:
+    the bag 126 radar measurements short). Every stream whole, the bytes those of the
+    in-process run."""
+    from edl_bench.launcher import RECORDER_LAG
+
+    assert _END_CYCLES < RECORDER_LAG
+    clocks = [m.log_time_ns for m in read_messages(drop_inprocess, ["/clock"], decode=False)]
+    at_ns = clocks[-_END_CYCLES]
+    out = tmp_path / "bench"
+    got = _stop_near_the_end(out, at_ns, 3.0)
+    res = run_bench(load_scenario("drop"), 0, out)
+    got["thread"].join(timeout=150)
+    assert got.get("stopped_at_ns"), f"the recorder was never stopped near the end: {got}"
+    assert got["first_ns"] < at_ns, got  # the watcher saw the run before the stop's stamp
+    assert got["stopped_at_ns"] <= clocks[-1], (got, clocks[-1])
+    assert res["recorder_holds"] == 0, res  # no hold within the run: the stop came late
+    assert res["recorder_end_wait_s"] > 1.0, res  # the end held for the stopped recorder
     assert _missing(out, int(res["cycles"])) == {}
     assert first_difference(out, drop_inprocess, TOPICS) is None
 
