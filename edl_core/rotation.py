@@ -135,6 +135,36 @@ def quat_from_rotvec(phi: np.ndarray) -> np.ndarray:
     return np.array([phi[0] * s, phi[1] * s, phi[2] * s, math.cos(0.5 * a)])
 
 
+def rotated_by(phi: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """normalized(quat_mul(quat_from_rotvec(phi), q)) in one call: the unit quaternion q
+    (scalar last) turned further by the rotation vector phi [rad] of the reference frame
+    (a filter's attitude-error feedback). The same operations in the same order: the norms
+    from numpy's dot products (as norm), the rest on Python floats (the IEEE operations
+    numpy's scalars do). phi and q are float64 arrays. tests/unit/test_navigation.py holds
+    it equal to the chain bit for bit."""
+    a = math.sqrt(float(phi @ phi))
+    if a < _SMALL_ANGLE:
+        v = 0.5 * phi
+        d = math.sqrt(1.0 + float(v @ v))
+        v0, v1, v2 = v.tolist()
+        ax, ay, az, aw = v0 / d, v1 / d, v2 / d, 1.0 / d
+    else:
+        s = math.sin(0.5 * a) / a
+        p0, p1, p2 = phi.tolist()
+        ax, ay, az, aw = p0 * s, p1 * s, p2 * s, math.cos(0.5 * a)
+    bx, by, bz, bw = q.tolist()
+    n = np.array(
+        [
+            aw * bx + bw * ax + ay * bz - az * by,
+            aw * by + bw * ay + az * bx - ax * bz,
+            aw * bz + bw * az + ax * by - ay * bx,
+            aw * bw - ax * bx - ay * by - az * bz,
+        ]
+    )
+    n = n / math.sqrt(float(n @ n))
+    return -n if n[3] < 0.0 else n
+
+
 def rotation_vector(R: np.ndarray) -> np.ndarray:
     """Rotation vector [rad] (axis times angle) of a rotation matrix."""
     (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = np.asarray(R, float).tolist()

@@ -49,7 +49,7 @@ import numpy as np
 
 from edl_core import linalg
 from edl_core.contract import RadarOut
-from edl_core.rotation import cross, dcm_from_quat, norm, normalized, skew
+from edl_core.rotation import cross, dcm_from_quat, norm, normalized, rotated_by, skew
 
 from .config import NavParams, Uplink
 from .kernels import gravity_into, state_outputs, strapdown_step
@@ -57,38 +57,6 @@ from .nav_state import NavState
 
 _I3 = np.eye(3)
 _I9 = np.eye(9)
-# Numerical threshold (not physical): below this rotation angle [rad] the series form of
-# the rotation-vector quaternion is used (as edl_core.rotation.quat_from_rotvec).
-_SMALL_ANGLE = 1e-8
-
-
-def _corrected(phi: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """normalized(quat_mul(quat_from_rotvec(phi), q)) (edl_core.rotation) in one call: the
-    attitude error phi [rad] (MCI) fed back into the scalar-last q. The same operations in
-    the same order: the norms from numpy's dot products, the rest on Python floats (the
-    IEEE operations numpy's scalars do); tests/unit/test_navigation.py holds it equal to
-    the chain bit for bit."""
-    a = math.sqrt(float(phi @ phi))
-    if a < _SMALL_ANGLE:
-        v = 0.5 * phi
-        d = math.sqrt(1.0 + float(v @ v))
-        v0, v1, v2 = v.tolist()
-        ax, ay, az, aw = v0 / d, v1 / d, v2 / d, 1.0 / d
-    else:
-        s = math.sin(0.5 * a) / a
-        p0, p1, p2 = phi.tolist()
-        ax, ay, az, aw = p0 * s, p1 * s, p2 * s, math.cos(0.5 * a)
-    bx, by, bz, bw = q.tolist()
-    n = np.array(
-        [
-            aw * bx + bw * ax + ay * bz - az * by,
-            aw * by + bw * ay + az * bx - ax * bz,
-            aw * bz + bw * az + ax * by - ay * bx,
-            aw * bw - ax * bx - ay * by - az * bz,
-        ]
-    )
-    n = n / math.sqrt(float(n @ n))
-    return -n if n[3] < 0.0 else n
 
 
 def gravity(r: np.ndarray, gm: float, req: float, j2: float) -> np.ndarray:
@@ -210,7 +178,7 @@ class Navigator:
         self.P = IKH @ P @ IKH.T + K @ Rm @ K.T
         self.r = self.r + x[0:3]
         self.v = self.v + x[3:6]
-        self.q = _corrected(x[6:9], self.q)
+        self.q = rotated_by(x[6:9], self.q)
 
     def _gated(
         self, kind: str, H: np.ndarray, y: np.ndarray, Rm: np.ndarray, out: RadarUpdate

@@ -392,7 +392,7 @@ def test_a_wrong_velocity_before_the_altitude_qualifies_never_reopens_the_filter
 
 def _apply_as_before(nav: Navigator, H, y, Rm):
     """The measurement update as numpy's wrappers and the rotation module's chain formed
-    it before edl_core.linalg and navigation._corrected (the reference of the next test)."""
+    it before edl_core.linalg and edl_core.rotation.rotated_by (the reference of the next test)."""
     from edl_core.rotation import normalized
 
     P = nav.P
@@ -419,3 +419,21 @@ def test_the_measurement_update_is_the_numpy_form_bit_for_bit(scale):
         nav._apply(H, y, Rm, H @ nav.P @ H.T + Rm)
         for got, ref in zip((nav.P, nav.r, nav.v, nav.q), want, strict=True):
             assert got.tobytes() == ref.tobytes()
+
+
+def test_rotated_by_is_the_rotation_chain_bit_for_bit():
+    """edl_core.rotation.rotated_by against normalized(quat_mul(quat_from_rotvec(.), .)):
+    large and series-small angles, results with w < 0 turned to w >= 0."""
+    from edl_core.rotation import normalized, rotated_by
+
+    rng = np.random.default_rng(3)
+    flipped = 0
+    for scale in (3.0, 1e-3, 1e-9, 0.0):
+        for _ in range(500):
+            phi = rng.standard_normal(3) * scale
+            q = normalized(rng.standard_normal(4))
+            want = normalized(quat_mul(quat_from_rotvec(phi), q))
+            got = rotated_by(phi, q)
+            assert got.tobytes() == want.tobytes()
+            flipped += float(quat_mul(quat_from_rotvec(phi), q)[3]) < 0.0
+    assert flipped > 0  # the sign branch was taken
