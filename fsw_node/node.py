@@ -214,6 +214,10 @@ class FswNode(EdlNode):
             reason = f"{type(exc).__name__}: {exc}; holding the previous command without pyros"
             out = FswOutput(cmd, [Event(fault("fsw_exception"), Source.FSW, k, t, reason)], None)
         self.last_cmd = out.command
+        # The command first: in lock-step the sim waits for nothing else, so the cycle's
+        # other outputs (the navigation solution, its odometry) are encoded and published
+        # while the vehicle moves on, not before it may.
+        self.p_cmd.publish(out.command)
         if out.phase is not None:
             self.p_phase.publish(out.phase)
             self.get_logger().info(f"phase {out.phase.phase} at cycle {k}")
@@ -223,7 +227,6 @@ class FswNode(EdlNode):
             self.p_nav.publish(out.nav)
             if odometry.due(out.nav.cycle):
                 self.p_odom.publish(odometry.odometry(out.nav), out.nav.t)
-        self.p_cmd.publish(out.command)
         if self.warm_store:
             meta = {"cycle": k, "t": out.command.t, "seed": self.seed}
             write_warm(Path(self.warm_store), "fsw", self.fsw, meta)
