@@ -2,8 +2,9 @@
 
 Subscribes imu/increment, radar/measurement and sensors/discrete (flight hardware only;
 never truth). When all three of cycle k are in, it runs the core once and publishes
-fsw/phase (on change), fsw/events, the navigation solution (fsw/nav, and as odometry on
-fsw/odom) and fsw/command stamped k, the last being the lock-step handshake. Inputs are
+fsw/command stamped k first (the lock-step handshake: the sim waits for it alone), then
+fsw/phase (on change), fsw/events and the navigation solution (fsw/nav, and as odometry on
+fsw/odom). Inputs are
 buffered by cycle: if cycle k completes while an earlier cycle is still incomplete (a
 sample that never came), the earlier one is run first with what it has (the core reports
 the missing input), so every cycle gets its command and the node keeps running; an
