@@ -13,13 +13,22 @@ An `EdlNode` is one small rclpy node around one ROS-free core:
   (hand starts);
 - its life logged at INFO through the ROS logger (parameters, waiting, running, finished or
   failed and why);
-- `run_node`: init -> build -> run -> flush -> shutdown, SIGINT/SIGTERM handled.
+- `run_node`: init -> build -> run -> flush -> shutdown, SIGINT/SIGTERM handled;
+- the sim clock of a node of the lock-step loop (`clock_from_cycles`): on use_sim_time its
+  ROS clock is the sim time of the cycle it works on, set from that cycle's messages
+  (`set_sim_time`), not from a /clock subscription of its own (rclpy's time source). Each
+  node of the loop reads the cycle's time in the messages that start its cycle anyway; a
+  /clock subscription cost the bench one more DDS delivery and Python callback per node
+  and cycle (three of the four readers /clock had). /clock itself is still published every
+  cycle, for the recorder and any other node (fault_node, the replay player and every
+  outside tool keep rclpy's subscription).
 
 Common parameters: seed, clock_epoch [s], edits_file, min_subscribers, discovery_timeout [s].
 """
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 from collections.abc import Callable
@@ -29,9 +38,11 @@ from typing import Any
 import rclpy
 import yaml
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
+from rclpy.clock import ClockType
 from rclpy.executors import Executor, ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.time import Time
 
 from edl_core.checkpoint import CheckpointError, read_part
 from edl_core.params import ParameterError, edited
@@ -126,10 +137,18 @@ class EdlNode(Node):
     """Base of sim_node, radar_node, fsw_node (and the replay player)."""
 
     inputs_class: Any = None  # the core's *Inputs (ros_parameters/from_ros_parameters)
+    # A node of the lock-step loop: its sim clock is set from its cycles (module doc)
+    clock_from_cycles = False
 
     def __init__(self, name: str, extra: dict[str, tuple[Any, str]] | None = None):
         super().__init__(name)
         self.interrupted_code = 130
+        self.sim_clock_own = False
+        if self.clock_from_cycles and self.get_parameter("use_sim_time").value:
+            # rclpy's time source stops reading /clock (its subscription is destroyed); the
+            # node's clock stays on ROS time, and set_sim_time moves it
+            self._time_source.detach_node()
+            self.sim_clock_own = True
         self._executor: Executor | None = None
         spec: dict[str, tuple[Any, str]] = dict(COMMON)
         if self.inputs_class is not None:
@@ -152,6 +171,13 @@ class EdlNode(Node):
                 f"parameters: seed {self.seed}, epoch {self.epoch:.3f} s, files {files}"
                 + (f", {sum(len(v) for v in self.edits.values())} edits" if self.edits else "")
             )
+
+    def set_sim_time(self, t: float) -> None:
+        """The node's ROS clock to sim time t [s] (after clock_epoch), when it keeps its own
+        sim clock (`clock_from_cycles` on use_sim_time); a non-finite t leaves it."""
+        if self.sim_clock_own and math.isfinite(t):
+            now = Time(nanoseconds=convert.stamp_ns(self.epoch, t), clock_type=ClockType.ROS_TIME)
+            self.get_clock().set_ros_time_override(now)
 
     def _option_defaults(self) -> dict[str, tuple[Any, str]]:
         """Typed defaults of the core's non-file options (sim_node has some)."""

@@ -71,6 +71,7 @@ from fsw_node.kernels import warm_up
 
 class FswNode(EdlNode):
     inputs_class = FswInputs
+    clock_from_cycles = True  # on sim time, its clock is that of the cycle it runs
 
     def __init__(self):
         super().__init__(
@@ -215,6 +216,7 @@ class FswNode(EdlNode):
             reason = f"{type(exc).__name__}: {exc}; holding the previous command without pyros"
             out = FswOutput(cmd, [Event(fault("fsw_exception"), Source.FSW, k, t, reason)], None)
         self.last_cmd = out.command
+        self.set_sim_time(out.command.t)  # on sim time, its clock is that of the cycle
         # The command first: in lock-step the sim waits for nothing else, so the cycle's
         # other outputs (the navigation solution, its odometry) are encoded and published
         # while the vehicle moves on, not before it may.

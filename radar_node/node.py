@@ -27,6 +27,7 @@ from radar_node.inputs import RadarInputs
 
 class RadarNode(EdlNode):
     inputs_class = RadarInputs
+    clock_from_cycles = True  # on sim time, its clock is that of the truth it measures
 
     def __init__(self):
         super().__init__(
@@ -63,6 +64,7 @@ class RadarNode(EdlNode):
             self._on_truth(self.truths.pop(k))
 
     def _on_truth(self, truth: Truth) -> None:
+        self.set_sim_time(truth.t)
         try:
             out = self.radar.measure(truth)
         except Exception as exc:  # noqa: BLE001 - a bad input must not kill the radar

@@ -9,8 +9,10 @@ and exits 3. With a scripted timeline (`files.timeline`) the truth commands itse
 waits for no flight software.
 
 Before cycle 0 it waits until each stream has `min_subscribers` readers (the recorder and
-the node that consumes it) and /clock the recorder's and every sim-time node's, so a
-recorder started before or after the nodes gets every message from the first cycle on.
+the node that consumes it) and /clock the recorder's, so a recorder started before or
+after the nodes gets every message from the first cycle on. The nodes of the loop do not
+read /clock: on use_sim_time each sets its ROS clock from the cycle it works on
+(edl_ros.node, clock_from_cycles); this one to the time of each cycle it publishes.
 In lock-step with `recorder_lag` L > 0 (the launcher's runs: edl_bench.launcher), it also
 holds cycle k back until the recorder has taken all but L of the cycles published so far,
 on the slowest of the streams published every cycle (it reports that count on
@@ -74,6 +76,7 @@ _OPTIONS = {
 
 
 class SimNode(EdlNode):
+    clock_from_cycles = True
     inputs_class = TruthInputs
 
     def __init__(self):
@@ -175,6 +178,7 @@ class SimNode(EdlNode):
 
     def _publish_cycle(self) -> None:
         s = self.sim
+        self.set_sim_time(s.t)
         self.p_clock.publish_raw(convert.clock(self.epoch, s.t))
         truth = s.truth()
         self.p_truth.publish(truth)
@@ -211,12 +215,10 @@ class SimNode(EdlNode):
 
     def clock_readers(self, n: int) -> int:
         """Readers /clock waits for: the n - 1 that are not nodes of the loop (the
-        recorder), and every node on sim time, this one included (rclpy's time source
-        subscribes to /clock): counting only n would let the nodes' own subscriptions stand
-        in for a recorder that has not matched /clock yet, which would then miss cycle 0."""
-        on_sim_time = 1 if self.get_parameter("use_sim_time").value else 0
-        peers = 1 if self.script else 2  # radar_node (and fsw_node), on sim time
-        return max(1, n - 1 + peers + on_sim_time)
+        recorder; fault_node in a run with a fault plan). The nodes of the loop, this one
+        included, do not read /clock: each sets its sim clock from its cycles
+        (edl_ros.node, clock_from_cycles)."""
+        return max(1, n - 1)
 
     def run(self) -> int:
         n = int(self.params["min_subscribers"])
