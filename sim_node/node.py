@@ -41,8 +41,8 @@ cycle period and its jitter, and the sensor-to-command latency, and publishes th
 Parameters: the truth core's inputs (sim_node.inputs: files.<role>, cycle, max_time,
 substeps_*, locate_taut, parachute_model), the common ones (edl_ros.node), stall_timeout
 [s], result_file (JSON with the finish reason, timing and, in lock-step, the
-truth/state messages published and the cycles held for the recorder, with the time
-held, for the launcher), command_topic
+truth/state messages published, the cycles held for the recorder, with the time
+held, and each topic's readers at cycle 0 in the DDS graph, for the launcher), command_topic
 (fsw/command, or fault/command behind fault_node in a run with a fault plan),
 recorder_lag (lock-step: cycles the recorder may be behind; 0: no wait).
 """
@@ -56,6 +56,7 @@ from dataclasses import replace
 from edl_core.contract import Command, Status
 from edl_ros import convert, timing
 from edl_ros.node import EdlNode, run_node
+from edl_ros.topics import TOPICS
 from sim_node.core import TruthSim
 from sim_node.inputs import TruthInputs
 from sim_node.scripted import load_commander
@@ -241,6 +242,12 @@ class SimNode(EdlNode):
             subs,
             what="recorder, radar_node and fsw_node" if not self.script else "recorder, radar",
         )
+        # the readers of every topic at cycle 0, from the DDS graph (in the result: the
+        # launcher's callers count a cycle's deliveries with them: edl benchmark bench)
+        self.readers = {t.full: self.count_subscribers(t.full) for t in TOPICS}
+        self.get_logger().info(
+            "readers at cycle 0: " + ", ".join(f"{k} {n}" for k, n in self.readers.items() if n)
+        )
         sim = self.sim
         self.p_tf_static.publish(self.views.static(convert.stamp_ns(self.epoch, sim.t)))
         self._status(Status.RUNNING, "lock-step running")
@@ -296,6 +303,7 @@ class SimNode(EdlNode):
             "sim_time_s": sim.t,
             "sim_start_s": self.t_start,
             "wall_time_s": wall,
+            "readers": self.readers,
         }
         self.get_logger().info(
             f"{sim.finish_reason}: {sim.t:.2f} s of sim time in {wall:.2f} s "
@@ -366,6 +374,7 @@ class SimNode(EdlNode):
             "sim_time_s": sim.t,
             "sim_start_s": self.t_start,
             "wall_time_s": wall,
+            "readers": self.readers,
             **counts,
         }
         self.get_logger().info(

@@ -158,3 +158,17 @@ def test_inprocess_run_equals_the_bench_to_the_last_bit(drop_bench, drop_inproce
     sa, sb = summary(drop_bench)["figures"], summary(drop_inprocess)["figures"]
     for key in ("separation_cycle", "touchdown_time_s", "touchdown_vertical_speed_mps"):
         assert sa[key] == sb[key], key
+
+
+def test_the_loop_nodes_do_not_read_clock(drop_bench):
+    """sim_node logs each topic's readers at cycle 0 (the DDS graph): /clock has the
+    recorder alone (the loop's nodes set their sim clocks from their cycles: edl_ros.node),
+    and each stream of the lock-step its consumer and the recorder."""
+    log = (drop_bench / "logs" / "sim_node.log").read_text()
+    line = next(x for x in log.splitlines() if "readers at cycle 0: " in x)
+    pairs = line.split("readers at cycle 0: ", 1)[1].split(", ")
+    readers = {name: int(n) for name, n in (p.rsplit(" ", 1) for p in pairs)}
+    assert readers["/clock"] == 1, readers
+    for topic in ("truth/state", "imu/increment", "sensors/discrete", "radar/measurement"):
+        assert readers[f"{NS}/{topic}"] == 2, (topic, readers)
+    assert readers[f"{NS}/fsw/command"] == 2, readers  # sim_node and the recorder
