@@ -310,11 +310,17 @@ def dds_price(count: int = 1500, size: int = 1000, timeout: float = 120.0) -> di
                 subprocess.Popen([*base, "sub", *args], env=env, stdout=subprocess.PIPE, text=True)
                 for _ in range(readers)
             ]
-            pub = subprocess.run(
-                [*base, "pub", *args, "--readers", str(readers)],
-                env=env, capture_output=True, text=True, timeout=timeout + 30.0,
-            )  # fmt: skip
-            outs = [p.communicate(timeout=timeout + 30.0)[0] for p in subs]
+            try:
+                pub = subprocess.run(
+                    [*base, "pub", *args, "--readers", str(readers)],
+                    env=env, capture_output=True, text=True, timeout=timeout + 30.0,
+                )  # fmt: skip
+                outs = [p.communicate(timeout=timeout + 30.0)[0] for p in subs]
+            finally:  # no reader outlives the probe, whatever failed
+                for p in subs:
+                    if p.poll() is None:
+                        p.kill()
+                        p.wait()
             res = [json.loads(o.strip().splitlines()[-1]) for o in [pub.stdout, *outs] if o.strip()]
             p = next((r for r in res if r["role"] == "pub"), None)
             if p is None or "error" in p or pub.returncode != 0:
