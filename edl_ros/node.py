@@ -111,6 +111,27 @@ def load_edits(path: str) -> dict:
     return data
 
 
+def wait_for_progress(
+    progress: Callable[[], int],
+    target: int,
+    timeout: float,
+    spin: Callable[[], None],
+    clock: Callable[[], float] = time.monotonic,
+) -> bool:
+    """Call `spin` until `progress()` reaches `target`; False once `timeout` s pass without
+    it advancing (each advance restarts the timeout). The end-of-run waits of sim_node and
+    the replay player for the recorder's last messages (sim_node.node: why)."""
+    seen, deadline = progress(), clock() + timeout
+    while seen < target:
+        spin()
+        now = progress()
+        if now > seen:
+            seen, deadline = now, clock() + timeout
+        elif clock() > deadline:
+            return False
+    return True
+
+
 class Out:
     """A publisher of contract objects on one topic (encoded once, published raw)."""
 

@@ -36,7 +36,7 @@ from rclpy.utilities import remove_ros_args
 from edl_core.contract import Command, Status
 from edl_ros import convert
 from edl_ros.cycles import BUS, FRAME, decode, has_bus, load_bus_inputs, load_inputs
-from edl_ros.node import EdlNode, run_node
+from edl_ros.node import EdlNode, run_node, wait_for_progress
 
 # Subscribers each input stream must have before the first cycle: the node (the replay's
 # recorder records only the node's outputs; the inputs are in the bag already).
@@ -86,13 +86,9 @@ class Player(EdlNode):
     def _wait_recorder(self, timeout: float) -> None:
         """Spin until the recorder has taken every command's cycle on the node's slowest
         stream, or `timeout` s pass without its progress (sim_node.node: why at the end)."""
-        seen, t = self.recorded, time.monotonic()
-        while self.recorded < self.n_cmd:
-            if self.recorded > seen:
-                seen, t = self.recorded, time.monotonic()
-            elif time.monotonic() - t > timeout:
-                return
-            self.spin_once(timeout_sec=0.01)
+        wait_for_progress(
+            lambda: self.recorded, self.n_cmd, timeout, lambda: self.spin_once(timeout_sec=0.01)
+        )
 
     def run(self) -> int:
         self.wait_for_peers(

@@ -55,7 +55,7 @@ from dataclasses import replace
 
 from edl_core.contract import Command, Status
 from edl_ros import convert, timing
-from edl_ros.node import EdlNode, run_node
+from edl_ros.node import EdlNode, run_node, wait_for_progress
 from edl_ros.topics import TOPICS
 from sim_node.core import TruthSim
 from sim_node.inputs import TruthInputs
@@ -156,17 +156,14 @@ class SimNode(EdlNode):
         if self.recorded >= self.n_published - lag:
             return True
         t0 = time.monotonic()
-        deadline = t0 + self.stall_timeout
-        seen = self.recorded
         self.recorder_holds += not end
         try:
-            while self.recorded < self.n_published - lag:
-                if self.recorded > seen:
-                    seen, deadline = self.recorded, time.monotonic() + self.stall_timeout
-                elif time.monotonic() > deadline:
-                    return False
-                self.spin_once(timeout_sec=0.01)
-            return True
+            return wait_for_progress(
+                lambda: self.recorded,
+                self.n_published - lag,
+                self.stall_timeout,
+                lambda: self.spin_once(timeout_sec=0.01),
+            )
         finally:
             if end:
                 self.recorder_end_wait_s += time.monotonic() - t0
