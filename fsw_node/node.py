@@ -2,9 +2,9 @@
 
 Subscribes imu/increment, radar/measurement and sensors/discrete (flight hardware only;
 never truth). When all three of cycle k are in, it runs the core once and publishes
-fsw/command stamped k first (the lock-step handshake: the sim waits for it alone), then
-fsw/phase (on change), fsw/events and the navigation solution (fsw/nav, and as odometry on
-fsw/odom). Inputs are
+fsw/phase (on change) and fsw/events (the cycle's, if any), then fsw/command stamped k (the
+lock-step handshake: the sim waits for it alone), then the navigation solution (fsw/nav,
+and as odometry on fsw/odom) while the sim steps. Inputs are
 buffered by cycle: if cycle k completes while an earlier cycle is still incomplete (a
 sample that never came), the earlier one is run first with what it has (the core reports
 the missing input), so every cycle gets its command and the node keeps running; an
@@ -217,15 +217,19 @@ class FswNode(EdlNode):
             out = FswOutput(cmd, [Event(fault("fsw_exception"), Source.FSW, k, t, reason)], None)
         self.last_cmd = out.command
         self.set_sim_time(out.command.t)  # on sim time, its clock is that of the cycle
-        # The command first: in lock-step the sim waits for nothing else, so the cycle's
-        # other outputs (the navigation solution, its odometry) are encoded and published
+        # The cycle's phase change and events (rare) before its command: the sim's events
+        # that the command causes (a pyro fired) then come after them, on the wire and in
+        # the bag, as in process (published after the command, a sim event of the same
+        # cycle and time was recorded before the flight software's own in one nominal on
+        # the bench). Then the command: in lock-step the sim waits for nothing else, so the
+        # navigation solution and its odometry, every cycle, are encoded and published
         # while the vehicle moves on, not before it may.
-        self.p_cmd.publish(out.command)
         if out.phase is not None:
             self.p_phase.publish(out.phase)
             self.get_logger().info(f"phase {out.phase.phase} at cycle {k}")
         for ev in out.events:
             self.p_events.publish(ev)
+        self.p_cmd.publish(out.command)
         if out.nav is not None:
             self.p_nav.publish(out.nav)
             if odometry.due(out.nav.cycle):
