@@ -287,14 +287,15 @@ class FswNode(EdlNode):
 
     def run(self) -> int:
         n = int(self.params["min_subscribers"])
+        rec = max(0, n - 1)  # the topics only the recorder reads: none without one (n = 1)
         self.wait_for_peers(
             {
                 "fsw/command": (self.p_cmd, n),
-                "fsw/events": (self.p_events, 1),
-                "fsw/phase": (self.p_phase, 1),
-                "fsw/nav": (self.p_nav, 1),
-                "fsw/odom": (self.p_odom, 1),
-                **({"/diagnostics": (self.p_diag, 1)} if self.p_diag is not None else {}),
+                "fsw/events": (self.p_events, rec),
+                "fsw/phase": (self.p_phase, rec),
+                "fsw/nav": (self.p_nav, rec),
+                "fsw/odom": (self.p_odom, rec),
+                **({"/diagnostics": (self.p_diag, rec)} if self.p_diag is not None else {}),
             },
             what="sim_node and the recorder",
         )

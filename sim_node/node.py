@@ -216,15 +216,16 @@ class SimNode(EdlNode):
         recorder; fault_node in a run with a fault plan). The nodes of the loop, this one
         included, do not read /clock: each sets its sim clock from its cycles
         (edl_ros.node, clock_from_cycles)."""
-        return max(1, n - 1)
+        return max(0, n - 1)
 
     def run(self) -> int:
         n = int(self.params["min_subscribers"])
         subs = {} if self.script else {self.command_topic: (self.s_cmd, 1)}
         if self.s_rec is not None:
             subs["recorder/progress"] = (self.s_rec, 1)
-        n_fsw = max(1, n - 1) if self.script else n  # no flight software reads them
-        diag = {"/diagnostics": (self.p_diag, 1)} if self.p_diag is not None else {}
+        rec = max(0, n - 1)  # the topics only the recorder reads: none without one (n = 1)
+        n_fsw = rec if self.script else n  # no flight software reads them
+        diag = {"/diagnostics": (self.p_diag, rec)} if self.p_diag is not None else {}
         self.wait_for_peers(
             {
                 **diag,
@@ -232,9 +233,9 @@ class SimNode(EdlNode):
                 "imu/increment": (self.p_imu, n_fsw),
                 "sensors/discrete": (self.p_disc, n_fsw),
                 "/clock": (self.p_clock, self.clock_readers(n)),
-                "/tf": (self.p_tf, max(1, n - 1)),
-                "/tf_static": (self.p_tf_static, max(1, n - 1)),
-                "viz/markers": (self.p_markers, max(1, n - 1)),
+                "/tf": (self.p_tf, rec),
+                "/tf_static": (self.p_tf_static, rec),
+                "viz/markers": (self.p_markers, rec),
             },
             subs,
             what="recorder, radar_node and fsw_node" if not self.script else "recorder, radar",

@@ -13,6 +13,7 @@ the default profile none is bound outside loopback."""
 
 from __future__ import annotations
 
+import os
 import random
 import re
 import time
@@ -182,3 +183,38 @@ def test_the_readme_shows_the_lines_edl_params_prints(hand_runs):
     for name, line in r.lines.items():
         line = line.replace(str(r.out), "/tmp/drop").replace(str(REPO), "<repo>")
         assert line in readme, f"README lacks the {name} line:\n{line}"
+
+
+def test_the_nodes_fly_the_drop_without_a_recorder(tmp_path):
+    """The README's way to fly without a recorder: each node's line from `edl params` with
+    `-p min_subscribers:=1` (sim_node's with `-p recorder_lag:=0` too). No node waits for
+    a reader of the topics only the recorder reads; the drop flies to touchdown and every
+    node exits 0 by itself."""
+    lease = DomainLease()
+    procs: dict[str, Proc] = {}
+    try:
+        res = run_edl(
+            ["params", "--scenario", "drop", "--out", str(tmp_path)]
+            + ["--domain-id", str(lease.domain_id)],
+            timeout=120,
+        )
+        assert res.returncode == 0, res.stderr
+        lines = recipe_lines(res.stdout)
+        for name in ("fsw_node", "radar_node", "sim_node"):
+            extra = " -p min_subscribers:=1 -p discovery_timeout:=60.0"
+            extra += " -p recorder_lag:=0" if name == "sim_node" else ""
+            procs[name] = Proc(
+                name, ["bash", "-c", lines[name] + extra], dict(os.environ), tmp_path
+            )
+        t0 = time.monotonic()
+        while any(p.poll() is None for p in procs.values()):
+            assert time.monotonic() - t0 < 240, "\n".join(p.tail(8) for p in procs.values())
+            time.sleep(0.3)
+        assert {n: p.poll() for n, p in procs.items()} == dict.fromkeys(procs, 0), "\n".join(
+            p.tail(8) for p in procs.values()
+        )
+        assert "touchdown" in procs["sim_node"].log_path.read_text(errors="replace")
+    finally:
+        for p in procs.values():
+            p.stop()
+        lease.release()
