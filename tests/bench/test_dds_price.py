@@ -8,7 +8,7 @@ import math
 
 import pytest
 
-from edl_bench.benchmark import dds_floor, dds_price
+from edl_bench.bench_dds import dds_floor, dds_price
 
 
 def test_the_probe_prices_a_publish_and_a_take_with_real_readers():
