@@ -235,7 +235,8 @@ def run_inprocess_bench(scenario: str = "nominal") -> dict:
     plains = [run_inprocess(spec, 0, None) for _ in range(2)]
     plain = min(plains, key=lambda r: r["wall_time_s"])
     with tempfile.TemporaryDirectory(prefix="edl-bench-") as tmp:
-        rec = run_inprocess(spec, 0, Path(tmp) / "bag")
+        rec = run_inprocess(spec, 0, Path(tmp) / "bag")  # by a writer process if it can be
+        local = run_inprocess(spec, 0, Path(tmp) / "bag_local", bag_process=False)
     from edl_bench.bagdata import TraceSink
 
     summ = run_inprocess(spec, 0, None, trace=TraceSink(start_at_entry=False))
@@ -253,6 +254,8 @@ def run_inprocess_bench(scenario: str = "nominal") -> dict:
         "recording_us_per_cycle": (rec["wall_time_s"] - plain["wall_time_s"]) / n * 1e6,
         "no_recording_ratio": plain["sim_time_s"] / plain["wall_time_s"],
         "recorded_ratio": rec["sim_time_s"] / rec["wall_time_s"],
+        "recorded_local_wall_s": local["wall_time_s"],
+        "recorded_local_ratio": local["sim_time_s"] / local["wall_time_s"],
         "summary_wall_s": summ["wall_time_s"],
         "summary_ratio": summ["sim_time_s"] / summ["wall_time_s"],
     }
@@ -282,7 +285,10 @@ def main_inprocess() -> int:
     )
     print(
         f"  full bag: {r['recorded_wall_s']:.2f} s wall -> x{r['recorded_ratio']:.0f} real "
-        f"time (recording {r['recording_us_per_cycle']:.0f} us per cycle: snapshot, CDR, MCAP)"
+        f"time (recording {r['recording_us_per_cycle']:.0f} us per cycle of the loop's; the bag "
+        f"in the loop's own process: {r['recorded_local_wall_s']:.2f} s -> "
+        f"x{r['recorded_local_ratio']:.0f}, {r['recorded_local_wall_s'] / r['recorded_wall_s']:.2f}"
+        " times as long)"
     )
     print(
         f"  summary only (edl run --record summary: the truth snapshot every cycle, no bag): "

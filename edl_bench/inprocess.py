@@ -20,7 +20,7 @@ import json
 import time
 from pathlib import Path
 
-from edl_bench import cores
+from edl_bench import bagproc, cores
 from edl_bench.checkpoints import Start, Writer
 from edl_bench.scenario import RunSpec
 from edl_core.contract import Event, Status
@@ -71,6 +71,11 @@ class BagSink:
     def clock(self, t: float) -> None:
         self._write("/clock", convert.clock(self.epoch, t), t)
         self._log.on_clock(convert.stamp_ns(self.epoch, t))
+
+    def put_views(self, views: SceneViews, truth, stamp: int, lines, t: float) -> None:
+        """The cycle's tf frames and 3D markers, drawn from its truth."""
+        self.put("/tf", views.frames(truth, stamp), t)
+        self.put("viz/markers", views.markers(truth, stamp, lines), t)
 
     def put_bus(self, name: str, obj, frame_id: str | None = None) -> None:
         """What fault_node publishes (a faulted input, a frame tick), logged by the
@@ -135,6 +140,7 @@ def run_inprocess(
     plan: FaultPlan | None = None,
     checkpoints: Writer | None = None,
     start: Start | None = None,
+    bag_process: bool | None = None,
 ) -> dict:
     """Fly the run; returns {'wall_time_s', 'sim_time_s', 'sim_start_s', 'cycles',
     'finish_reason'}.
@@ -146,7 +152,9 @@ def run_inprocess(
     snapshot only at the cycles it keeps; `plan`: a fault plan (fault_node.plan) flown
     with the injector between the cores; `checkpoints`: write the checkpoints it asks
     for (edl_bench.checkpoints.Writer: into its own directory, with or without a bag);
-    `start`: fly on from a checkpoint (its cores, spec and seed; edl_bench.checkpoints.load)."""
+    `start`: fly on from a checkpoint (its cores, spec and seed; edl_bench.checkpoints.load);
+    `bag_process`: write the bag from a second process (edl_bench.bagproc: the same bytes;
+    None, the default: wherever it can be, without a live view), or in this one (False)."""
     if start is not None:
         spec, seed = start.spec, start.seed
         sim, radar = start.sim, start.radar
@@ -164,16 +172,16 @@ def run_inprocess(
     inj = Injector(plan, seed, sim.dt) if plan is not None else None
     delivered = {s: 0 for s in FAULT_BUS}  # messages delivered so far, per stream
     topics = TOPICS if inj is None else (*TOPICS, *FAULT_TOPICS)
-    bag = None
+    bag = views = None
     if bag_dir is not None:
         bag = BagSink(bag_dir, spec.clock_epoch, custom_data, live, compression, topics)
+        with edited(spec.edits):
+            views = SceneViews.from_files(sim.env, sim.vehicle, spec.truth.files.get("radar"))
+        if live is None and (bagproc.available() if bag_process is None else bag_process):
+            bag = bagproc.RemoteBag(bag, sim, views)  # the bag on the second core
     sink = _Sinks([x for x in (bag, trace) if x is not None], bag)
     if live is not None and live_wait_s > 0:
         live.wait_for_client(live_wait_s)
-    views = None
-    if bag:
-        with edited(spec.edits):
-            views = SceneViews.from_files(sim.env, sim.vehicle, spec.truth.files.get("radar"))
     touchdown_sent = bool(start.rig.get("touchdown_sent", False)) if start else False
     ckw = checkpoints
 
@@ -209,8 +217,7 @@ def run_inprocess(
                 sink.put("sensors/discrete", disc)
                 if bag:
                     stamp = convert.stamp_ns(spec.clock_epoch, sim.t)
-                    bag.put("/tf", views.frames(truth, stamp), sim.t)
-                    bag.put("viz/markers", views.markers(truth, stamp, sim.train.lines), sim.t)
+                    bag.put_views(views, truth, stamp, sim.train.lines, sim.t)
                 evs = sim.take_events()
                 for ev in evs:
                     sink.put("sim/events", ev)

@@ -137,6 +137,10 @@ class _DirectStream:
             os.fsync(self._raw.fileno())
             self._raw.close()
 
+    def detach(self) -> None:
+        """Close this process's handle on the file, writing nothing."""
+        self._raw.close()
+
 
 @dataclass
 class _Topic:
@@ -318,6 +322,13 @@ class BagWriter:
         tmp = self.bag_dir / "metadata.yaml.tmp"
         tmp.write_text(_dump({"rosbag2_bagfile_information": meta}), encoding="utf-8")
         tmp.replace(self.bag_dir / "metadata.yaml")
+
+    def detach(self) -> None:
+        """Give the file up to a forked process that writes on with this writer's copy:
+        this process's handle closes, nothing more is written through it, and closing
+        this writer then leaves the file alone."""
+        self._closed = True
+        self._stream.detach()
 
     def __enter__(self) -> BagWriter:
         return self

@@ -1,0 +1,227 @@
+"""The bag of an in-process run, written by a second process on the second core.
+
+A recorded in-process run spends more time on its bag than on its flight (the truth
+snapshot every cycle, the 3D views, the CDR encoders, the MCAP writer: all Python). The
+run's loop is serial, but the bag is not part of the loop: nothing the cores do depends
+on it. So the loop's process encodes only what it holds anyway (the clock, the sensors,
+the radar, the flight software's outputs, the faults' bus) and hands each cycle, in
+batches, to a writer process with the state the truth snapshot is made from: the packed
+state vector, the model's two flat buffers and the lines' diagnostics (their peak
+tensions over the cycle). The writer builds the snapshot, the tf frames and the markers
+with the same code (sim_node.sensing / outputs, sim_node.views) from the same numbers,
+and writes every message in the order the loop put it: the bag is the one BagSink writes
+in the loop's own process, byte for byte (tests/integration/test_bag_process.py holds
+them equal).
+
+The loop never waits on the writer (an unbounded queue between them); at the end it waits
+for the writer to finish the file. A writer that fails (an error in its code, or killed)
+is reported with its error as soon as the loop sees it, and the bag then holds the
+cycles written before (every finished MCAP chunk is on disk: edl_ros.bag.writer).
+
+Used by edl_bench.inprocess.run_inprocess for a bag without a live view, where the
+platform can fork (the writer starts with the loop's modules already loaded);
+EDL_BAG_PROCESS=0 keeps the bag in the loop's process.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import pickle
+import traceback
+
+import numpy as np
+
+# op codes of a batch: (W, topic, bytes, ns) a message encoded by the loop; (T, cycle, t,
+# radar_power, y, i, fb[i], ib, diag_l) the truth at a cycle's start (the float buffer's
+# changed entries i); (V, stamp, t) its tf and markers; (M, train, lay, fb, ib) the train
+# and the model from this op on
+W, T, V, M = 0, 1, 2, 3
+_NO_INDEX = np.zeros(0, dtype=np.intp)
+BATCH_CYCLES = 16  # cycles per hand-over (one queue put each)
+
+
+def available() -> bool:
+    """Whether a writer process can be used here: os.fork exists, this process is not a
+    daemon (a Dask worker's may have no children), and EDL_BAG_PROCESS is not 0."""
+    if os.environ.get("EDL_BAG_PROCESS", "1").strip() == "0":
+        return False
+    if "fork" not in mp.get_all_start_methods():
+        return False
+    return not mp.current_process().daemon
+
+
+class _QueuedWriter:
+    """Stands in for BagWriter in the loop's process: write() appends to the batch."""
+
+    def __init__(self, owner: RemoteBag):
+        self._owner = owner
+
+    def add_topic(self, *args) -> None:
+        pass  # the writer process registers the topics itself
+
+    def write(self, topic: str, data: bytes, ns: int) -> None:
+        self._owner._ops.append((W, topic, bytes(data), ns))
+
+    def close(self) -> None:
+        self._owner._finish()
+
+
+class RemoteBag:
+    """The loop's side: BagSink's interface (edl_bench.inprocess), its messages handed to
+    the writer process. `sink`: the run's BagSink, its file open and its topics
+    registered (so a bad bag directory fails here, at once); from here on the writer
+    process owns that file and writes through the sink's own objects (forked), while the
+    loop's copy of the sink encodes into the queue. `sim`: the truth core whose state
+    each cycle's truth is made from; `views`: the scene views the writer draws with."""
+
+    def __init__(self, sink, sim, views):
+        self._ops: list = []
+        self._cycles = 0
+        self._sim = sim
+        self._train = None
+        self._model_lay = None
+        self._closed = False
+        self.sink = sink
+        ctx = mp.get_context("fork")
+        self._q = ctx.Queue()  # unbounded: the loop never waits on the writer
+        self._result_r, result_w = ctx.Pipe(duplex=False)
+        # forked: the arguments are the loop's own objects, not copies through pickle
+        args = (self._q, result_w, sink, sim.env, views)
+        self._proc = ctx.Process(target=_serve, args=args, name="edl-bag-writer", daemon=True)
+        self._proc.start()
+        result_w.close()
+        sink.writer.detach()  # the file is the writer process's now
+        sink.writer = _QueuedWriter(self)
+
+    # -- BagSink's interface ---------------------------------------------------------------
+    def wants_truth(self, sim) -> bool:
+        return False  # the writer makes its own from the cycle's state
+
+    def put(self, name: str, obj, t: float | None = None) -> None:
+        if name == "truth/state":
+            return  # a trace's truth (run_inprocess hands it to every sink): made there
+        self.sink.put(name, obj, t)
+
+    def clock(self, t: float) -> None:
+        """The cycle's clock, then its truth (run_inprocess's order: /clock, truth/state)."""
+        self.sink.clock(t)
+        sim = self._sim
+        model = sim.model
+        fb = model.fb
+        if sim.train is not self._train or model.lay is not self._model_lay:
+            # a new train or model: its whole float buffer, then what changes in it
+            self._train, self._model_lay, self._fb = sim.train, model.lay, fb.copy()
+            self._ops.append((M, sim.train, model.lay, self._fb.copy(), model.ib.copy()))
+            idx = _NO_INDEX
+        else:  # most of the buffer is the vehicle's tables: only the entries whose bits
+            # moved (compared as integers: a -0.0 for a 0.0, a NaN for a NaN are told apart)
+            idx = np.flatnonzero(fb.view(np.int64) != self._fb.view(np.int64))
+            self._fb[idx] = fb[idx]
+        self._ops.append(
+            (T, sim.cycle, sim.t, bool(sim.radar_power), sim.y.copy(), idx, fb[idx],
+             model.ib.copy(), sim.diag_l.copy())
+        )  # fmt: skip
+        self._cycles += 1
+        if self._cycles % BATCH_CYCLES == 0:
+            self._hand_over()
+
+    def put_views(self, views, truth, stamp: int, lines, t: float) -> None:
+        self._ops.append((V, stamp, t))
+
+    def put_bus(self, name: str, obj, frame_id: str | None = None) -> None:
+        self.sink.put_bus(name, obj, frame_id)
+
+    def close(self) -> None:
+        self.sink.writer.close()
+
+    # -- hand-over ---------------------------------------------------------------------------
+    def _hand_over(self) -> None:
+        if self._ops:
+            ops, self._ops = self._ops, []
+            self._q.put(pickle.dumps(ops, protocol=pickle.HIGHEST_PROTOCOL))
+        self._check()  # a look at the writer at each hand-over (a few us)
+
+    def _check(self) -> None:
+        if self._result_r.poll():
+            self._raise(self._result_r.recv())
+        if not self._proc.is_alive():
+            self._raise(None)
+
+    def _raise(self, result) -> None:
+        self._closed = True
+        self._q.cancel_join_thread()  # what is still queued is not the writer's any more
+        self._proc.join(5.0)
+        code = self._proc.exitcode
+        why = result[1] if result and result[0] == "error" else f"exit code {code}"
+        raise RuntimeError(
+            f"the bag's writer process stopped ({why}); the bag holds the cycles it wrote"
+        )
+
+    def _finish(self) -> None:
+        if self._closed:
+            return
+        self._closed = True
+        if self._proc.is_alive():
+            if self._ops:
+                self._q.put(pickle.dumps(self._ops, protocol=pickle.HIGHEST_PROTOCOL))
+                self._ops = []
+            self._q.put(None)
+        result = None
+        while result is None and (self._proc.is_alive() or self._result_r.poll()):
+            if self._result_r.poll(0.5):
+                try:
+                    result = self._result_r.recv()
+                except EOFError:
+                    break
+        if result is None or result[0] != "ok":
+            self._raise(result)
+        self._proc.join(30.0)
+        self._q.close()
+
+
+def _serve(q, result, sink, env, views):
+    """The writer process: the run's BagSink fed the loop's batches until the end mark."""
+    from sim_node import dynamics as dyn
+    from sim_node.model import from_buffers
+    from sim_node.outputs import truth_snapshot
+
+    try:
+        writer = sink.writer
+        model = train = truth = dy = diag_b = None
+        while True:
+            item = q.get()
+            if item is None:
+                break
+            for op in pickle.loads(item):
+                kind = op[0]
+                if kind == W:
+                    writer.write(op[1], op[2], op[3])
+                elif kind == T:
+                    _, cycle, t, power, y, idx, vals, ib, diag_l = op
+                    model.fb[idx] = vals
+                    model.ib[:] = ib
+                    if dy is None or dy.shape != y.shape:
+                        dy = np.zeros_like(y)
+                    dyn.diagnose(t, y, model, dy, diag_b, diag_l)
+                    truth = truth_snapshot(train, y, model, diag_b, diag_l, env, t, cycle, power)
+                    sink.put("truth/state", truth)
+                elif kind == V:
+                    _, stamp, t = op
+                    sink.put("/tf", views.frames(truth, stamp), t)
+                    sink.put("viz/markers", views.markers(truth, stamp, train.lines), t)
+                else:  # M: a new train and model (its layout and float buffer)
+                    _, train, lay, fb, ib = op
+                    model = from_buffers(fb, ib, lay)
+                    diag_b = np.zeros((len(train.bodies), dyn.N_DIAG_BODY))
+        writer.close()
+        result.send(("ok", writer.message_count))
+    except BaseException as exc:  # noqa: BLE001 - reported to the loop, which raises it
+        tb = traceback.format_exc(limit=6)
+        result.send(("error", f"{type(exc).__name__}: {exc}\n{tb}"))
+        try:  # finish the file over what it holds, so it reads back without --tolerant
+            sink.writer.close()
+        except Exception:  # noqa: BLE001, S110 - the error above is the one to report
+            pass
+    finally:
+        result.close()

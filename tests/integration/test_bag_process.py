@@ -1,0 +1,77 @@
+"""The bag written by a second process (edl_bench.bagproc) is the bag the loop's own
+process writes, record for record; a writer that fails or dies stops the run with its
+error, and the bag keeps what it wrote."""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import signal
+
+import pytest
+
+from edl_bench import bagproc
+from edl_bench.inprocess import run_inprocess
+from edl_bench.scenario import load_scenario
+from edl_ros.bag import read_messages
+from sim_node.views import SceneViews
+
+pytestmark = pytest.mark.skipif(not bagproc.available(), reason="no writer process here")
+
+
+def _records(bag, tolerant=False):
+    """Every message in file order: (topic, log time, CDR bytes)."""
+    return [(m.topic, m.log_time_ns, bytes(m.data)) for m in read_messages(bag, tolerant=tolerant)]
+
+
+@pytest.fixture(scope="module")
+def drop_local(tmp_path_factory):
+    out = tmp_path_factory.mktemp("bagproc") / "local"
+    run_inprocess(load_scenario("drop"), 0, out, bag_process=False)
+    return _records(out)
+
+
+def test_the_writer_process_writes_the_loops_bag_record_for_record(drop_local, tmp_path):
+    res = run_inprocess(load_scenario("drop"), 0, tmp_path / "remote", bag_process=True)
+    got = _records(tmp_path / "remote")
+    assert res["finish_reason"] == "touchdown"
+    # every topic, the truth and its views (made in the writer) among them, in one order
+    assert len(got) == len(drop_local) > 9 * res["cycles"]
+    assert {t for t, _, _ in got} >= {"/edl/truth/state", "/tf", "/edl/viz/markers"}
+    assert got == drop_local
+
+
+def test_an_error_in_the_writer_stops_the_run_and_the_bag_keeps_what_came_before(
+    drop_local, tmp_path, monkeypatch
+):
+    markers = SceneViews.markers
+
+    def failing(self, truth, stamp, lines):  # runs in the writer process (forked)
+        if truth.cycle >= 700:
+            raise ValueError(f"marker drawing failed at cycle {truth.cycle}")
+        return markers(self, truth, stamp, lines)
+
+    monkeypatch.setattr(SceneViews, "markers", failing)
+    bag = tmp_path / "failed"
+    with pytest.raises(RuntimeError, match="writer process.*marker drawing failed at cycle 700"):
+        run_inprocess(load_scenario("drop"), 0, bag, bag_process=True)
+    got = _records(bag)  # finished over what it held: it reads back without tolerance
+    assert 700 * 9 < len(got) < len(drop_local)
+    assert got == drop_local[: len(got)]
+
+
+def test_a_killed_writer_stops_the_run_and_the_bag_reads_back_to_its_last_chunk(
+    drop_local, tmp_path
+):
+    def kill_writer(sim):
+        if sim.cycle == 1000:
+            (writer,) = [p for p in mp.active_children() if p.name == "edl-bag-writer"]
+            os.kill(writer.pid, signal.SIGKILL)
+
+    bag = tmp_path / "killed"
+    with pytest.raises(RuntimeError, match=r"writer process stopped \(exit code -9\)"):
+        run_inprocess(load_scenario("drop"), 0, bag, progress=kill_writer, bag_process=True)
+    with pytest.warns(UserWarning):
+        got = _records(bag, tolerant=True)
+    assert 0 < len(got) < len(drop_local)
+    assert got == drop_local[: len(got)]
