@@ -33,11 +33,11 @@ import traceback
 import numpy as np
 
 # op codes of a batch: (W, topic, bytes, ns) a message encoded by the loop; (T, cycle, t,
-# radar_power, y, i, fb[i], ib, diag_l) the truth at a cycle's start (the float buffer's
-# changed entries i); (V, stamp, t) its tf and markers; (M, train, lay, fb, ib) the train
-# and the model from this op on
+# radar_power, bytes of y, ib, diag_l, i, fb[i]) the truth at a cycle's start (i: the
+# float buffer's changed entries); (V, stamp, t) its tf and markers; (M, train, lay, fb,
+# ib, len(y)) the train and the model from this op on
 W, T, V, M = 0, 1, 2, 3
-_NO_INDEX = np.zeros(0, dtype=np.intp)
+_NO_INDEX = np.zeros(0, dtype=np.int64)
 BATCH_CYCLES = 16  # cycles per hand-over (one queue put each)
 
 
@@ -112,16 +112,20 @@ class RemoteBag:
         if sim.train is not self._train or model.lay is not self._model_lay:
             # a new train or model: its whole float buffer, then what changes in it
             self._train, self._model_lay, self._fb = sim.train, model.lay, fb.copy()
-            self._ops.append((M, sim.train, model.lay, self._fb.copy(), model.ib.copy()))
+            self._ops.append(
+                (M, sim.train, model.lay, self._fb.copy(), model.ib.copy(), sim.y.shape[0])
+            )
             idx = _NO_INDEX
         else:  # most of the buffer is the vehicle's tables: only the entries whose bits
             # moved (compared as integers: a -0.0 for a 0.0, a NaN for a NaN are told apart)
             idx = np.flatnonzero(fb.view(np.int64) != self._fb.view(np.int64))
             self._fb[idx] = fb[idx]
-        self._ops.append(
-            (T, sim.cycle, sim.t, bool(sim.radar_power), sim.y.copy(), idx, fb[idx],
-             model.ib.copy(), sim.diag_l.copy())
+        # the arrays as raw bytes, one string (pickling each array costs more than the rest)
+        blob = b"".join(
+            (sim.y.tobytes(), model.ib.tobytes(), sim.diag_l.tobytes(), idx.tobytes(),
+             fb[idx].tobytes())
         )  # fmt: skip
+        self._ops.append((T, sim.cycle, sim.t, bool(sim.radar_power), blob))
         self._cycles += 1
         if self._cycles % BATCH_CYCLES == 0:
             self._hand_over()
@@ -189,6 +193,7 @@ def _serve(q, result, sink, env, views):
     try:
         writer = sink.writer
         model = train = truth = dy = diag_b = None
+        ny = nib = ndl = 0  # sizes of a T op's arrays, from the last M op
         while True:
             item = q.get()
             if item is None:
@@ -198,9 +203,17 @@ def _serve(q, result, sink, env, views):
                 if kind == W:
                     writer.write(op[1], op[2], op[3])
                 elif kind == T:
-                    _, cycle, t, power, y, idx, vals, ib, diag_l = op
-                    model.fb[idx] = vals
-                    model.ib[:] = ib
+                    _, cycle, t, power, blob = op
+                    a = np.frombuffer(blob, np.float64, ny)
+                    y = a.copy()
+                    o = 8 * ny
+                    model.ib[:] = np.frombuffer(blob, np.int64, nib, o)
+                    o += 8 * nib
+                    diag_l = np.frombuffer(blob, np.float64, ndl, o).reshape(-1, 3).copy()
+                    o += 8 * ndl
+                    k = (len(blob) - o) // 16  # the changed entries: indices, then values
+                    idx = np.frombuffer(blob, np.int64, k, o)
+                    model.fb[idx] = np.frombuffer(blob, np.float64, k, o + 8 * k)
                     if dy is None or dy.shape != y.shape:
                         dy = np.zeros_like(y)
                     dyn.diagnose(t, y, model, dy, diag_b, diag_l)
@@ -210,10 +223,11 @@ def _serve(q, result, sink, env, views):
                     _, stamp, t = op
                     sink.put("/tf", views.frames(truth, stamp), t)
                     sink.put("viz/markers", views.markers(truth, stamp, train.lines), t)
-                else:  # M: a new train and model (its layout and float buffer)
-                    _, train, lay, fb, ib = op
+                else:  # M: a new train and model (its layout and buffers)
+                    _, train, lay, fb, ib, ny = op
                     model = from_buffers(fb, ib, lay)
                     diag_b = np.zeros((len(train.bodies), dyn.N_DIAG_BODY))
+                    nib, ndl = ib.shape[0], 3 * len(train.lines)
         writer.close()
         result.send(("ok", writer.message_count))
     except BaseException as exc:  # noqa: BLE001 - reported to the loop, which raises it
