@@ -51,6 +51,10 @@ def available() -> bool:
     return not mp.current_process().daemon
 
 
+class BagWriterError(RuntimeError):
+    """The writer process stopped before the run's end (its error, or its exit code)."""
+
+
 class _QueuedWriter:
     """Stands in for BagWriter in the loop's process: write() appends to the batch."""
 
@@ -158,7 +162,7 @@ class RemoteBag:
         self._proc.join(5.0)
         code = self._proc.exitcode
         why = result[1] if result and result[0] == "error" else f"exit code {code}"
-        raise RuntimeError(
+        raise BagWriterError(
             f"the bag's writer process stopped ({why}); the bag holds the cycles it wrote"
         )
 

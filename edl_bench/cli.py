@@ -130,6 +130,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     if args.mode == "inprocess":
+        from edl_bench.bagproc import BagWriterError
         from edl_bench.inprocess import run_inprocess
 
         live = None
@@ -156,6 +157,11 @@ def cmd_run(args: argparse.Namespace) -> int:
                 checkpoints=writer,
                 start=start,
             )
+        except BagWriterError as exc:
+            print(f"edl run: {exc}", file=sys.stderr)
+            print(f"edl run: what was recorded is in {out}", file=sys.stderr)
+            return 1
+        else:
             for w, d in (writer.written if writer else {}).items():
                 print(f"edl run: checkpoint after {w}: {d}")
             for w in sorted(set(when) - set(writer.written if writer else ())):

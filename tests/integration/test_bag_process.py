@@ -53,7 +53,7 @@ def test_an_error_in_the_writer_stops_the_run_and_the_bag_keeps_what_came_before
 
     monkeypatch.setattr(SceneViews, "markers", failing)
     bag = tmp_path / "failed"
-    with pytest.raises(RuntimeError, match="writer process.*marker drawing failed at cycle 700"):
+    with pytest.raises(bagproc.BagWriterError, match="writer.*marker drawing failed at cycle 700"):
         run_inprocess(load_scenario("drop"), 0, bag, bag_process=True)
     got = _records(bag)  # finished over what it held: it reads back without tolerance
     assert 700 * 9 < len(got) < len(drop_local)
@@ -69,9 +69,29 @@ def test_a_killed_writer_stops_the_run_and_the_bag_reads_back_to_its_last_chunk(
             os.kill(writer.pid, signal.SIGKILL)
 
     bag = tmp_path / "killed"
-    with pytest.raises(RuntimeError, match=r"writer process stopped \(exit code -9\)"):
+    with pytest.raises(bagproc.BagWriterError, match=r"writer process stopped \(exit code -9\)"):
         run_inprocess(load_scenario("drop"), 0, bag, progress=kill_writer, bag_process=True)
     with pytest.warns(UserWarning):
         got = _records(bag, tolerant=True)
     assert 0 < len(got) < len(drop_local)
     assert got == drop_local[: len(got)]
+
+
+def test_edl_run_says_the_writer_stopped_and_where_the_bag_is(tmp_path, monkeypatch, capsys):
+    from edl_bench import cli
+
+    markers = SceneViews.markers
+
+    def failing(self, truth, stamp, lines):  # in the writer process, forked from this one
+        if truth.cycle >= 300:
+            raise ValueError("no markers today")
+        return markers(self, truth, stamp, lines)
+
+    monkeypatch.setattr(SceneViews, "markers", failing)
+    out = tmp_path / "run"
+    argv = ["run", "--mode", "inprocess", "--scenario", "drop", "--out", str(out), "--no-report"]
+    assert cli.main(argv) == 1
+    err = capsys.readouterr().err
+    assert "writer process stopped" in err and "no markers today" in err
+    assert f"what was recorded is in {out}" in err
+    assert 300 * 9 < len(_records(out)) < 400 * 10
