@@ -28,6 +28,7 @@ from __future__ import annotations
 import multiprocessing as mp
 import os
 import pickle
+import sys
 import traceback
 
 import numpy as np
@@ -93,6 +94,9 @@ class RemoteBag:
         # forked: the arguments are the loop's own objects, not copies through pickle
         args = (self._q, result_w, sink, sim.env, views)
         self._proc = ctx.Process(target=_serve, args=args, name="edl-bag-writer", daemon=True)
+        for stream in (sys.stdout, sys.stderr):  # else the child prints their rest again
+            if stream is not None:
+                stream.flush()
         self._proc.start()
         result_w.close()
         sink.writer.detach()  # the file is the writer process's now
