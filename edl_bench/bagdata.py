@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from edl_core.contract import Event, NavSolution, Phase, RadarOut, Status, Touchdown, Truth
+from edl_core.names import Ev
 from edl_core.views import TransformStamped
 from edl_ros import convert
 from edl_ros.bag import read_messages
@@ -176,25 +177,48 @@ def read_run(bag: str | Path) -> RunData:
 
 class TraceSink:
     """A sink for edl_bench.inprocess.run_inprocess that keeps, instead of a bag, what
-    read_run would decode from one: the truth rows (from `start_cycle` on; the truth
-    snapshot is built only for the cycles it wants), the events, phases, touchdown, status
-    and radar outputs. `data()` is the RunData (bag None)."""
+    read_run would decode from one: the truth rows (from the cycle `start` names on; the
+    truth snapshot is built only for the cycles it wants), the events, phases, touchdown,
+    status and radar outputs. `data()` is the RunData (bag None).
 
-    def __init__(self, start_at_entry: bool = True):
+    `start`: "run" (every cycle), "entry" (from the entry interface on), or "mortar_fire"
+    (from the cycle in which the flight
+    software fires the mortar: every figure of a Monte Carlo case is of the flight from
+    there on, edl_bench.mc_case.case_figures; its snapshot is built when the flight
+    software's event arrives, before the sim carries out the command, so it is the
+    cycle's truth as a bag holds it). A run whose sim fires the mortar with no flight
+    software event of that cycle before it (a command a fault plan delayed) cannot be
+    traced from there: that is an error naming the cycle. A run that starts inside the
+    atmosphere (the drop) is traced whole from either."""
+
+    STARTS = ("run", "entry", "mortar_fire")
+
+    def __init__(self, start_at_entry: bool = True, start: str | None = None):
         self._data = RunData(Path())
         self._rows = _Rows(self._data)
-        self.start_at_entry = start_at_entry
+        self.start = start or ("entry" if start_at_entry else "run")
+        if self.start not in self.STARTS:
+            raise ValueError(f"TraceSink start {self.start!r}: one of {self.STARTS}")
+        self._on = self.start == "run"
+        self._sim = None
 
     def wants_truth(self, sim) -> bool:
-        """Truth snapshots from the entry interface on (all of a run that starts inside
-        the atmosphere): every figure of the Monte Carlo is of the flight after it."""
-        return not self.start_at_entry or sim.entered or sim.kind != "entry"
+        if not self._on:
+            if sim.kind != "entry":  # a run that starts inside the atmosphere: all of it
+                self._on = True
+            elif self.start == "entry":
+                self._on = sim.entered
+            else:
+                self._sim = sim  # the truth of the cycle the mortar fires in, from it
+        return self._on
 
     def put(self, name: str, obj) -> None:
         d = self._data
         if name == "truth/state":
             self._rows.truth(obj)
         elif name in ("fsw/events", "sim/events"):
+            if not self._on and obj.name == Ev.MORTAR_FIRE:
+                self._start_at_mortar(name, obj)
             d.events.append(obj)
         elif name == "fsw/phase":
             d.phases.append(obj)
@@ -204,6 +228,17 @@ class TraceSink:
             d.status.append(obj)
         elif name == "radar/measurement":
             d.radar.append(obj)
+
+    def _start_at_mortar(self, name: str, ev) -> None:
+        sim = self._sim
+        if name == "sim/events" or sim is None or sim.cycle != ev.cycle:
+            raise ValueError(
+                f"trace from mortar fire: the sim fired the mortar at cycle {ev.cycle} with "
+                "no flight-software event of that cycle before it (a delayed command?): "
+                "trace this run from entry"
+            )
+        self._rows.truth(sim.truth())  # the cycle's start: the sim has not yet fired it
+        self._on = True
 
     def clock(self, t: float) -> None:
         pass

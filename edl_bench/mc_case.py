@@ -228,7 +228,7 @@ def fly_case(job: dict) -> dict[str, Any]:
         bag = Path(job["bag_dir"]) if job.get("bag_dir") else None
         if bag is not None:
             shutil.rmtree(bag, ignore_errors=True)  # a partial bag of an interrupted run
-        trace = TraceSink()
+        trace = TraceSink(start="mortar_fire")  # every figure is of the flight from there
         res = run_inprocess(
             applied.spec,
             row["run_seed"],
