@@ -68,6 +68,8 @@ from .tracker import TIME_TOL, BeamTracker
 _BLANK_BEAM = dict(RadarBeamOut(0, np.zeros(3)).__dict__)
 # an unpowered cycle's output, field by field in the dataclass's order (radar_off)
 _OFF = dict(RadarOut(0, 0.0, False, RadarMode.OFF, [], detail="radar not powered").__dict__)
+# a measured cycle's output before its fields are filled in (measure)
+_TRACKING = dict(RadarOut(0, 0.0, True, "tracking", []).__dict__)
 _NAN3 = np.full(3, math.nan)
 
 __all__ = ["Radar", "RadarParams"]
@@ -146,6 +148,8 @@ class Radar:
                 self.inject(name, kind, True, params)
 
     def _faulty(self, kind: str) -> list[dict]:
+        if not self.injected:
+            return []  # the common cycle: no fault injected
         return [p for k, p in self.injected.values() if k == kind]
 
     @classmethod
@@ -185,8 +189,11 @@ class Radar:
             detail=reason,
         )
 
-    def _fresh_beam(self, i: int, hit: Hit, rate: float, over: bool, z: np.ndarray) -> RadarBeamOut:
-        b = RadarBeamOut(i, self._dirs[i], target=hit.target)
+    def _fresh_beam(self, i: int, hit: Hit, rate: float, over: bool, z: list) -> RadarBeamOut:
+        """Beam i's output from what it met; z: its two standard normal draws."""
+        # RadarBeamOut(i, direction, target=hit.target), without the constructor's call
+        b = object.__new__(RadarBeamOut)
+        b.__dict__.update(_BLANK_BEAM, id=i, direction=self._dirs[i], target=hit.target)
         if not math.isfinite(hit.range):
             b.range = math.inf
         elif hit.range < self.p.min_range:
@@ -196,11 +203,8 @@ class Radar:
         elif over or not self.trackers[i].locked:
             b.range = math.nan
         else:
-            e = self.p.errors
-            b.range = e.measure_range(hit.range, rate, float(z[0]))
-            b.range_sigma = e.range_sigma(hit.range, rate)
-            b.doppler_velocity = e.measure_doppler(hit.doppler, rate, float(z[1]))
-            b.doppler_sigma = e.doppler_sigma(hit.doppler, rate)
+            r, rs, d, ds = self.p.errors.beam(hit.range, hit.doppler, rate, z[0], z[1])
+            b.range, b.range_sigma, b.doppler_velocity, b.doppler_sigma = r, rs, d, ds
             b.valid = b.locked = True
         return b
 
@@ -270,7 +274,8 @@ class Radar:
                     tr.bad_return()
                 else:
                     tr.good_return(truth.t)
-            beams = [self._fresh_beam(i, h, pose.rate, over, z[i]) for i, h in enumerate(hits)]
+            zl = z.tolist()
+            beams = [self._fresh_beam(i, h, pose.rate, over, zl[i]) for i, h in enumerate(hits)]
             self.held = [_copy_beam(b) for b in beams]
             self.held_cos = np.array([h.cos_nadir for h in hits])
         else:
@@ -310,18 +315,20 @@ class Radar:
                 beams[b] = _copy_beam(frozen)
                 cos[b] = c
         sol = solve(beams, cos, self.ground_radius)
-        out = RadarOut(
-            truth.cycle,
-            truth.t,
-            True,
-            "tracking",
-            beams,
-            sol.altitude,
-            sol.altitude_sigma,
-            sol.altitude_valid,
-            sol.velocity,
-            sol.velocity_sigma,
-            sol.velocity_valid,
+        # RadarOut(cycle, t, True, "tracking", beams, the solution's six fields), without
+        # the constructor's per-field __setattr__ (its mode_id is the template's)
+        out = object.__new__(RadarOut)
+        out.__dict__.update(
+            _TRACKING,
+            cycle=truth.cycle,
+            t=truth.t,
+            beams=beams,
+            altitude=sol.altitude,
+            altitude_sigma=sol.altitude_sigma,
+            altitude_valid=sol.altitude_valid,
+            velocity=sol.velocity,
+            velocity_sigma=sol.velocity_sigma,
+            velocity_valid=sol.velocity_valid,
         )
         if not sol.altitude_valid:
             had = any(tr.had_lock for tr in self.trackers)

@@ -62,6 +62,22 @@ class ErrorModel:
         noisy = true_range + self.range_bias + self.range_noise(true_range, rate) * z
         return quantise(noisy, self.range_quantum)
 
+    def beam(
+        self, true_range: float, true_doppler: float, rate: float, z_range: float, z_doppler: float
+    ) -> tuple[float, float, float, float]:
+        """measure_range, range_sigma, measure_doppler and doppler_sigma of one beam at
+        once (the rate factor formed once): each the same expression, so the same bits."""
+        f = self.rate_factor(rate)
+        rn = (self.range_floor + self.range_fraction * abs(true_range)) * f
+        dn = (self.doppler_floor + self.doppler_fraction * abs(true_doppler)) * f
+        s12 = math.sqrt(12.0)
+        return (
+            quantise(true_range + self.range_bias + rn * z_range, self.range_quantum),
+            math.hypot(rn, self.range_quantum / s12),
+            quantise(true_doppler + self.doppler_bias + dn * z_doppler, self.doppler_quantum),
+            math.hypot(dn, self.doppler_quantum / s12),
+        )
+
     def measure_doppler(self, true_doppler: float, rate: float, z: float) -> float:
         """Measured Doppler velocity [m/s] (positive closing) with a standard normal draw z."""
         noisy = true_doppler + self.doppler_bias + self.doppler_noise(true_doppler, rate) * z

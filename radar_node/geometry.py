@@ -105,6 +105,18 @@ def altitude_from_range(rng: float, cos_nadir: float, ground_radius: float) -> f
     return rng * cos_nadir + math.sqrt(disc) - ground_radius
 
 
+def altitude_and_slope(rng: float, cos_nadir: float, ground_radius: float) -> tuple[float, float]:
+    """(altitude_from_range, altitude_range_slope) at once: the same expressions, one root."""
+    sin2 = max(0.0, 1.0 - cos_nadir * cos_nadir)
+    disc = ground_radius * ground_radius - rng * rng * sin2
+    if disc <= 0.0:
+        if disc < 0.0:
+            return math.nan, math.nan
+        return rng * cos_nadir + math.sqrt(disc) - ground_radius, math.nan
+    root = math.sqrt(disc)
+    return rng * cos_nadir + root - ground_radius, cos_nadir - rng * sin2 / root
+
+
 def altitude_range_slope(rng: float, cos_nadir: float, ground_radius: float) -> float:
     """d(altitude)/d(range) of `altitude_from_range` (for propagating the range sigma)."""
     sin2 = max(0.0, 1.0 - cos_nadir * cos_nadir)

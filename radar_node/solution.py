@@ -23,7 +23,7 @@ import numpy as np
 from edl_core import linalg
 from edl_core.contract import RadarBeamOut
 
-from .geometry import altitude_from_range, altitude_range_slope
+from .geometry import altitude_and_slope
 
 # Numerical conditioning (not physical): the smallest singular value of the stacked unit
 # beam directions below which three or more beams do not span three dimensions.
@@ -94,8 +94,7 @@ def solve(beams: list[RadarBeamOut], cos_nadir: np.ndarray, ground_radius: float
     for i in good:
         if cos_nadir[i] <= 0.0:
             continue
-        h = altitude_from_range(beams[i].range, cos_nadir[i], ground_radius)
-        slope = altitude_range_slope(beams[i].range, cos_nadir[i], ground_radius)
+        h, slope = altitude_and_slope(beams[i].range, cos_nadir[i], ground_radius)
         if math.isfinite(h) and math.isfinite(slope):
             hs.append(h)
             sh.append(abs(slope) * beams[i].range_sigma)

@@ -112,3 +112,39 @@ def test_derived_velocity_scatter_is_within_the_reported_per_axis_sigma(samples)
     se = Z * sigma / math.sqrt(2 * (len(v) - 1))
     assert abs(std.max() - sigma) < se
     assert np.all(std < sigma + se)
+
+
+def test_one_beams_errors_at_once_are_the_four_separate_methods_bit_for_bit():
+    """ErrorModel.beam (the measurement's path) against measure_range, range_sigma,
+    measure_doppler and doppler_sigma, over ranges, speeds, rates (below, at and above the
+    threshold) and draws; and geometry.altitude_and_slope against its two functions, with
+    the tangent (disc = 0), beyond it and NaN."""
+    from radar_node.geometry import altitude_and_slope, altitude_from_range, altitude_range_slope
+
+    e = params().errors
+    rng = np.random.default_rng(7)
+    n = 0
+    for r, d, w, z0, z1 in zip(
+        rng.uniform(0.0, 12000.0, 3000), rng.normal(0.0, 60.0, 3000),
+        rng.uniform(0.0, 1.5 * e.rate_threshold, 3000), rng.standard_normal(3000),
+        rng.standard_normal(3000), strict=True,
+    ):  # fmt: skip
+        r, d, w, z0, z1 = float(r), float(d), float(w), float(z0), float(z1)
+        want = (
+            e.measure_range(r, w, z0), e.range_sigma(r, w),
+            e.measure_doppler(d, w, z1), e.doppler_sigma(d, w),
+        )  # fmt: skip
+        got = e.beam(r, d, w, z0, z1)
+        assert [x.hex() for x in got] == [x.hex() for x in want], (r, d, w)
+        n += 1
+    assert n == 3000
+    R = 3.39e6
+    cases = [
+        (float(x), float(c))
+        for x, c in zip(rng.uniform(0, 9000, 500), rng.uniform(-1, 1, 500), strict=True)
+    ]
+    cases += [(R, 0.0), (2 * R, 0.1), (math.nan, 0.5), (100.0, math.nan)]  # tangent, beyond
+    for x, c in cases:
+        got = altitude_and_slope(x, c, R)
+        want = (altitude_from_range(x, c, R), altitude_range_slope(x, c, R))
+        assert [v.hex() for v in got] == [v.hex() for v in want], (x, c)
