@@ -16,7 +16,8 @@ them equal).
 The loop never waits on the writer (an unbounded queue between them); at the end it waits
 for the writer to finish the file. A writer that fails (an error in its code, or killed)
 is reported with its error as soon as the loop sees it, and the bag then holds the
-cycles written before (every finished MCAP chunk is on disk: edl_ros.bag.writer).
+cycles written before (every finished MCAP chunk is on disk: edl_ros.bag.writer). A loop
+that is killed leaves a writer that finishes the file over what reached it, and exits.
 
 Used by edl_bench.inprocess.run_inprocess for a bag without a live view, where the
 platform can fork (the writer starts with the loop's modules already loaded);
@@ -28,6 +29,7 @@ from __future__ import annotations
 import multiprocessing as mp
 import os
 import pickle
+import queue
 import sys
 import traceback
 
@@ -40,6 +42,7 @@ import numpy as np
 W, T, V, M = 0, 1, 2, 3
 _NO_INDEX = np.zeros(0, dtype=np.int64)
 BATCH_CYCLES = 16  # cycles per hand-over (one queue put each)
+_PARENT_CHECK_S = 1.0  # a writer with nothing to do looks this often whether its loop lives
 
 
 def available() -> bool:
@@ -193,17 +196,29 @@ class RemoteBag:
 
 
 def _serve(q, result, sink, env, views):
-    """The writer process: the run's BagSink fed the loop's batches until the end mark."""
+    """The writer process: the run's BagSink fed the loop's batches until the end mark (or
+    until the loop's process is gone); the file is finished over what it holds either way,
+    and the outcome sent back: ("ok", messages) or ("error", what went wrong)."""
     from sim_node import dynamics as dyn
     from sim_node.model import from_buffers
     from sim_node.outputs import truth_snapshot
 
+    q._writer.close()  # this process's copy of the loop's end: a dead loop then reads as EOF
+    writer = sink.writer
+    error = None
     try:
-        writer = sink.writer
         model = train = truth = dy = diag_b = None
         ny = nib = ndl = 0  # sizes of a T op's arrays, from the last M op
+        parent = os.getppid()
         while True:
-            item = q.get()
+            try:
+                item = q.get(timeout=_PARENT_CHECK_S)
+            except queue.Empty:
+                if os.getppid() != parent:
+                    break  # the loop's process is gone (killed): finish what reached us
+                continue
+            except EOFError:
+                break  # the loop's process died amid a hand-over
             if item is None:
                 break
             for op in pickle.loads(item):
@@ -236,14 +251,15 @@ def _serve(q, result, sink, env, views):
                     model = from_buffers(fb, ib, lay)
                     diag_b = np.zeros((len(train.bodies), dyn.N_DIAG_BODY))
                     nib, ndl = ib.shape[0], 3 * len(train.lines)
-        writer.close()
-        result.send(("ok", writer.message_count))
     except BaseException as exc:  # noqa: BLE001 - reported to the loop, which raises it
-        tb = traceback.format_exc(limit=6)
-        result.send(("error", f"{type(exc).__name__}: {exc}\n{tb}"))
-        try:  # finish the file over what it holds, so it reads back without --tolerant
-            sink.writer.close()
-        except Exception:  # noqa: BLE001, S110 - the error above is the one to report
-            pass
+        error = f"{type(exc).__name__}: {exc}\n{traceback.format_exc(limit=6)}"
+    try:  # the file finished over what it holds: it reads back without --tolerant
+        writer.close()
+    except Exception as exc:  # noqa: BLE001
+        error = error or f"finishing the bag: {type(exc).__name__}: {exc}"
+    try:
+        result.send(("ok", writer.message_count) if error is None else ("error", error))
+    except OSError:
+        pass  # the loop's process is gone: the file is what is left
     finally:
         result.close()

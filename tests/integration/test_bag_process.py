@@ -95,3 +95,41 @@ def test_edl_run_says_the_writer_stopped_and_where_the_bag_is(tmp_path, monkeypa
     assert "writer process stopped" in err and "no markers today" in err
     assert f"what was recorded is in {out}" in err
     assert 300 * 9 < len(_records(out)) < 400 * 10
+
+
+def test_a_killed_loop_leaves_a_finished_bag_and_no_writer(tmp_path):
+    """The loop's process killed mid-run: its writer finishes the file over what reached
+    it (readable without tolerance, metadata.yaml written) and exits."""
+    import subprocess
+    import sys
+    import time
+
+    bag = tmp_path / "bag"
+    code = (
+        "import sys; from pathlib import Path\n"
+        "from edl_bench.inprocess import run_inprocess\n"
+        "from edl_bench.scenario import load_scenario\n"
+        "def tick(sim):\n"
+        "    print(sim.cycle, flush=True)\n"
+        "run_inprocess(load_scenario('nominal'), 0, Path(sys.argv[1]), progress=tick)\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", code, str(bag)], stdout=subprocess.PIPE, text=True)
+    try:
+        while int(p.stdout.readline() or -1) < 3000:  # a few thousand cycles in
+            assert p.poll() is None, "the run ended before it was killed"
+    finally:
+        p.kill()
+        p.wait()
+        p.stdout.close()
+    deadline = time.monotonic() + 30.0
+    while not (bag / "metadata.yaml").exists() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert (bag / "metadata.yaml").exists(), "the writer did not finish the bag"
+    got = _records(bag)
+    # what had reached the writer: some of the last cycles were still in the loop's queue
+    assert len(got) > 1000 * 9 and {t for t, _, _ in got} >= {"/edl/truth/state", "/tf"}
+    ps = "?"
+    while ps and time.monotonic() < deadline + 5.0:  # the writer exits once it has sent
+        ps = subprocess.run(["pgrep", "-f", str(bag)], capture_output=True, text=True).stdout
+        time.sleep(0.1)
+    assert ps.strip() == "", f"processes of the killed run remain: {ps}"
