@@ -73,3 +73,34 @@ def nominal_inprocess(tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def nominal_bench(tmp_path_factory) -> Path:
     return run_scenario(tmp_path_factory, "nominal", "bench")
+
+
+# the DDS environment a bench process gets (edl_bench.harness.bench_env) that a probe node
+# in the test's own process needs too, to see it
+DDS_ENV_KEYS = ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE",
+                "FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE",
+                "FASTDDS_BUILTIN_TRANSPORTS", "SKIP_DEFAULT_XML_FILE",
+                "RMW_IMPLEMENTATION")  # fmt: skip
+
+
+@pytest.fixture
+def dds_domain():
+    """A leased DDS domain: the bench's environment for it (the dict to start processes
+    with), also set in this process for the test's own nodes, and put back after."""
+    import os
+
+    from edl_bench.harness import DomainLease, bench_env
+
+    lease = DomainLease()
+    env = bench_env(lease.domain_id)
+    old = {k: os.environ.get(k) for k in DDS_ENV_KEYS}
+    os.environ.update({k: env[k] for k in DDS_ENV_KEYS if k in env})
+    try:
+        yield env
+    finally:
+        for k, v in old.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+        lease.release()

@@ -7,7 +7,6 @@ peers that never come) and queried from this process over DDS."""
 
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 import time
@@ -15,7 +14,6 @@ from pathlib import Path
 
 import pytest
 
-from edl_bench.harness import DomainLease, bench_env
 from edl_bench.scenario import load_scenario
 
 BIN = Path(sys.executable).parent
@@ -32,23 +30,21 @@ def _call(node, srv_type, name, request, timeout=20.0):
     return fut.result()
 
 
-def test_a_node_declares_described_read_only_parameters():
+def test_a_node_declares_described_read_only_parameters(dds_domain):
     import rclpy
     from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
     from rcl_interfaces.srv import DescribeParameters, ListParameters, SetParameters
 
     spec = load_scenario("drop")
-    lease = DomainLease()
     proc = None
-    env = bench_env(lease.domain_id)
-    old = {k: os.environ.get(k) for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")}
     try:
         cmd = [str(BIN / "radar_node"), "--ros-args", "-r", "__ns:=/edl"]
         for k, v in spec.radar.ros_parameters().items():
             cmd += ["-p", f"{k}:={v}"]
         cmd += ["-p", "discovery_timeout:=60.0"]
-        proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-        os.environ.update({k: env[k] for k in old})
+        proc = subprocess.Popen(
+            cmd, env=dds_domain, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
+        )
         rclpy.init()
         node = rclpy.create_node("param_probe")
         try:
@@ -76,18 +72,12 @@ def test_a_node_declares_described_read_only_parameters():
             node.destroy_node()
             rclpy.shutdown()
     finally:
-        for k, v in old.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
         if proc is not None:
             proc.terminate()
             try:
                 proc.wait(10)
             except subprocess.TimeoutExpired:
                 proc.kill()
-        lease.release()
     time.sleep(0.1)
 
 

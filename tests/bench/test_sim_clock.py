@@ -15,7 +15,6 @@ reader alone, and the bytes of every stream are the in-process runner's."""
 from __future__ import annotations
 
 import math
-import os
 import subprocess
 import sys
 import time
@@ -23,13 +22,9 @@ from pathlib import Path
 
 import pytest
 
-from edl_bench.harness import DomainLease, bench_env
 from edl_bench.scenario import load_scenario
 
 BIN = Path(sys.executable).parent
-ENV_KEYS = ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE", "FASTRTPS_DEFAULT_PROFILES_FILE",
-            "FASTDDS_DEFAULT_PROFILES_FILE", "FASTDDS_BUILTIN_TRANSPORTS", "SKIP_DEFAULT_XML_FILE",
-            "RMW_IMPLEMENTATION")  # fmt: skip
 
 
 def _clock_readers(node, timeout: float = 10.0, want: set[str] | None = None) -> set[str]:
@@ -45,23 +40,6 @@ def _clock_readers(node, timeout: float = 10.0, want: set[str] | None = None) ->
         if want is not None and want <= names:
             break
     return names
-
-
-@pytest.fixture
-def dds_domain():
-    lease = DomainLease()
-    env = bench_env(lease.domain_id)
-    old = {k: os.environ.get(k) for k in ENV_KEYS}
-    os.environ.update({k: env[k] for k in ENV_KEYS if k in env})
-    try:
-        yield env
-    finally:
-        for k, v in old.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
-        lease.release()
 
 
 def test_a_loop_node_keeps_its_own_sim_clock_and_reads_no_clock_topic(dds_domain):
