@@ -25,20 +25,30 @@ def _records(bag, tolerant=False):
 
 
 @pytest.fixture(scope="module")
-def drop_local(tmp_path_factory):
-    out = tmp_path_factory.mktemp("bagproc") / "local"
+def drop_local_bag(tmp_path_factory):
+    out = tmp_path_factory.mktemp("bagproc") / "bag"
     run_inprocess(load_scenario("drop"), 0, out, bag_process=False)
-    return _records(out)
+    return out
 
 
-def test_the_writer_process_writes_the_loops_bag_record_for_record(drop_local, tmp_path):
-    res = run_inprocess(load_scenario("drop"), 0, tmp_path / "remote", bag_process=True)
-    got = _records(tmp_path / "remote")
+@pytest.fixture(scope="module")
+def drop_local(drop_local_bag):
+    return _records(drop_local_bag)
+
+
+def test_the_writer_process_writes_the_loops_bag_byte_for_byte(
+    drop_local_bag, drop_local, tmp_path
+):
+    bag = tmp_path / "bag"  # the same directory name: the file's name is in its metadata
+    res = run_inprocess(load_scenario("drop"), 0, bag, bag_process=True)
+    got = _records(bag)
     assert res["finish_reason"] == "touchdown"
     # every topic, the truth and its views (made in the writer) among them, in one order
     assert len(got) == len(drop_local) > 9 * res["cycles"]
     assert {t for t, _, _ in got} >= {"/edl/truth/state", "/tf", "/edl/viz/markers"}
     assert got == drop_local
+    for name in ("bag_0.mcap", "metadata.yaml"):  # and the files themselves
+        assert (bag / name).read_bytes() == (drop_local_bag / name).read_bytes(), name
 
 
 def test_an_error_in_the_writer_stops_the_run_and_the_bag_keeps_what_came_before(
