@@ -182,21 +182,20 @@ class TraceSink:
     status and radar outputs. `data()` is the RunData (bag None).
 
     `start`: "run" (every cycle), "entry" (from the entry interface on), or "mortar_fire"
-    (from the cycle in which the flight
-    software fires the mortar: every figure of a Monte Carlo case is of the flight from
-    there on, edl_bench.mc_case.case_figures; its snapshot is built when the flight
-    software's event arrives, before the sim carries out the command, so it is the
-    cycle's truth as a bag holds it). A run whose sim fires the mortar with no flight
-    software event of that cycle before it (a command a fault plan delayed) cannot be
-    traced from there: that is an error naming the cycle. A run that starts inside the
-    atmosphere (the drop) is traced whole from either."""
+    (from the cycle in which the flight software fires the mortar: every figure of a Monte
+    Carlo case is of the flight from there on, edl_bench.mc_case.case_figures). The fire
+    cycle's snapshot is built when the flight software's event arrives, before the sim
+    carries out the command, so it is the cycle's truth as a bag holds it. A run whose
+    sim fires the mortar with no flight-software event of that cycle before it (a command
+    a fault plan delayed) cannot be traced from there: that is an error naming the cycle.
+    A run that starts inside the atmosphere (the drop) is traced whole from any start."""
 
     STARTS = ("run", "entry", "mortar_fire")
 
-    def __init__(self, start_at_entry: bool = True, start: str | None = None):
+    def __init__(self, start: str = "entry"):
         self._data = RunData(Path())
         self._rows = _Rows(self._data)
-        self.start = start or ("entry" if start_at_entry else "run")
+        self.start = start
         if self.start not in self.STARTS:
             raise ValueError(f"TraceSink start {self.start!r}: one of {self.STARTS}")
         self._on = self.start == "run"

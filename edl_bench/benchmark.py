@@ -239,7 +239,7 @@ def run_inprocess_bench(scenario: str = "nominal") -> dict:
         local = run_inprocess(spec, 0, Path(tmp) / "bag_local", bag_process=False)
     from edl_bench.bagdata import TraceSink
 
-    summ = run_inprocess(spec, 0, None, trace=TraceSink(start_at_entry=False))
+    summ = run_inprocess(spec, 0, None, trace=TraceSink(start="run"))
     n = loop["cycles"]
     return {
         "scenario": scenario,

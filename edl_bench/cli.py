@@ -143,7 +143,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         if args.record == "summary":
             from edl_bench.bagdata import TraceSink
 
-            trace = TraceSink(start_at_entry=False)  # the whole run, for its figures
+            trace = TraceSink(start="run")  # the whole run, for its figures
         try:
             writer = ckpts.Writer(out, when, sc, args.seed) if when else None
             res = run_inprocess(
