@@ -191,13 +191,17 @@ def check_radar(
     return r, faults
 
 
+def _switch(x) -> bool:
+    return type(x) is bool or isinstance(x, (bool, np.bool_))
+
+
 def check_discrete(d: DiscreteSample | None, k: int) -> tuple[DiscreteSample | None, list[Fault]]:
     if d is None:
         return None, []
     if d.cycle != k:
         return None, [("discrete_stale", f"discrete sample of cycle {d.cycle} in cycle {k}")]
     legs = list(d.leg_contact)
-    if len(legs) != 3 or not all(isinstance(x, (bool, np.bool_)) for x in legs):
+    if len(legs) != 3 or not (_switch(legs[0]) and _switch(legs[1]) and _switch(legs[2])):
         return None, [("discrete", f"leg switches {legs!r} are not 3 booleans; ignored")]
     return d, []
 

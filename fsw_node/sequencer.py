@@ -113,6 +113,13 @@ class Sequencer:
             raise KeyError(f"no step {name!r} in the sequence")
         return s[0]
 
+    def _start_triggers(self) -> list:
+        """The triggers of the `start` steps, kept while `steps` and `start` are the same."""
+        d = self.__dict__.get("_starts")
+        if d is None or d[0] is not self.steps or d[1] is not self.start:
+            d = self._starts = (self.steps, self.start, [self.step(n).trigger for n in self.start])
+        return d[2]
+
     def fired(self, name: str) -> bool:
         return any(s.trigger.fired_at is not None for s in self._named().get(name, ()))
 
@@ -120,8 +127,9 @@ class Sequencer:
         """Evaluate the enabled triggers in sequence order; a step enabled by one firing
         in this cycle is evaluated in the same pass (touchdown -> engine_off)."""
         self.inp = inp
-        for n in self.start:
-            self.step(n).trigger.enable(inp.t)
+        for tr in self._start_triggers():
+            if tr.enabled_at is None:  # Trigger.enable's own test, without the call
+                tr.enable(inp.t)
         out: list[Fired] = []
         for s in self.steps:
             tr = s.trigger

@@ -62,7 +62,14 @@ class Commands:
         exact zeros (what the checked path gives for them too: zero fractions, no fault;
         a NaN is not a zero and takes the checked path)."""
         for vals, n in ((rcs, self.vehicle.rcs.n), (duty, self.vehicle.engines.n)):
-            if len(vals) and (len(vals) != n or any(x != 0.0 for x in vals)):
+            if not len(vals):
+                continue
+            if len(vals) != n:
+                return False
+            if type(vals) is list:  # the common form: count the exact zeros (-0.0 is one)
+                if vals.count(0.0) != n:
+                    return False
+            elif any(x != 0.0 for x in vals):
                 return False
         return True
 

@@ -189,7 +189,14 @@ class ImuModel:
             self.residual,
             out,
         )
-        return ImuSample(ideal.cycle, ideal.t, dt, out[:3], out[3:], ideal.valid)
+        # ImuSample(ideal.cycle, ideal.t, dt, out[:3], out[3:], ideal.valid), without the
+        # constructor's call
+        m = object.__new__(ImuSample)
+        m.__dict__.update(
+            cycle=ideal.cycle, t=ideal.t, dt=dt, delta_v=out[:3], delta_angle=out[3:],
+            valid=ideal.valid,
+        )  # fmt: skip
+        return m
 
 
 def _f64(a) -> np.ndarray:

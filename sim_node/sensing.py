@@ -97,8 +97,7 @@ class Sensing:
         """The discrete switches at the current cycle: leg touchdown sensors close when a
         footpad is on the ground, and chatter closed for the deploy transient after the
         legs snap open; separation switches follow the configuration."""
-        train = self.train
-        i = train.carrier_of("lander")
+        i, heatshield_off, alone = self._switch_facts()
         contact = [False, False, False]
         if i >= 0 and self.legs_deployed:
             below = np.zeros(3, dtype=np.bool_)
@@ -106,15 +105,23 @@ class Sensing:
             contact = below.tolist()
             if 0.0 <= self.t - self.t_leg_deploy <= self.vehicle.leg_deploy_transient:
                 contact = [True, True, True]
-        alone = i >= 0 and train.bodies[i].parts == ("lander",)
         return DiscreteSample(
-            self.cycle,
-            self.t,
-            contact,
-            self.legs_deployed,
-            train.has("heatshield") or (i >= 0 and "heatshield" not in train.bodies[i].parts),
-            alone,
+            self.cycle, self.t, contact, self.legs_deployed, heatshield_off, alone
         )
+
+    def _switch_facts(self) -> tuple[int, bool, bool]:
+        """(the lander's carrier, heatshield separated, lander separated) of the train,
+        kept while the train is the same object (trains are replaced, never edited)."""
+        train = self.train
+        key = self.__dict__.get("_switch_key")
+        if key is None or key[0] is not train:
+            i = self._carrier_index()
+            alone = i >= 0 and train.bodies[i].parts == ("lander",)
+            hs_off = train.has("heatshield") or (
+                i >= 0 and "heatshield" not in train.bodies[i].parts
+            )
+            key = self._switch_key = (train, i, hs_off, alone)
+        return key[1], key[2], key[3]
 
     def take_events(self) -> list[Event]:
         """The events since the last call, in time order: events located inside a step

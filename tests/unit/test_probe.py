@@ -174,3 +174,47 @@ def test_the_scripted_command_is_its_constructor_s():
     assert vars(got) == vars(want)
     again = script.command_at(4, 0.2, 30.0, 1.0e5)
     assert again.pyro is not got.pyro and again.engine_duty is not got.engine_duty
+
+
+def test_the_measured_imu_sample_is_its_constructor_s():
+    """The IMU model fills its output without the constructor: the same fields in order,
+    of the same types and values as ImuSample(...) of them."""
+    from edl_core.contract import ImuSample
+
+    sim = cores.make_sim(load_scenario("nominal"), 3)
+    for _ in range(3):
+        sim.advance()
+    m = sim.imu()
+    assert m is not sim.ideal_imu and m.delta_v.tolist() != sim.ideal_imu.delta_v.tolist()
+    fields = [f.name for f in dataclasses.fields(ImuSample)]
+    assert list(vars(m)) == fields
+    twin = ImuSample(**{k: getattr(m, k) for k in fields})
+    for k in fields:
+        a, b = getattr(m, k), getattr(twin, k)
+        assert type(a) is type(b) and (
+            a.tolist() == b.tolist() if isinstance(a, np.ndarray) else a == b
+        ), k
+
+
+def test_the_separation_switches_follow_every_new_train(monkeypatch):
+    """The discrete sample's separation switches are kept per train: through the drop's
+    configurations (heatshield off, lander off) each equals a fresh reading of the train."""
+    from edl_bench.inprocess import run_inprocess
+    from sim_node.sensing import Sensing
+
+    seen = set()
+    real = Sensing.discrete
+
+    def checked(sim):
+        d = real(sim)
+        tr = sim.train
+        i = tr.carrier_of("lander")
+        hs = tr.has("heatshield") or (i >= 0 and "heatshield" not in tr.bodies[i].parts)
+        alone = i >= 0 and tr.bodies[i].parts == ("lander",)
+        assert (d.heatshield_separated, d.lander_separated) == (hs, alone), sim.cycle
+        seen.add((hs, alone))
+        return d
+
+    monkeypatch.setattr(Sensing, "discrete", checked)
+    run_inprocess(load_scenario("drop"), 0, None)
+    assert len(seen) >= 2, seen
