@@ -110,18 +110,26 @@ class _Rows:
         self.data.last_truth = obj
         _truth_row(obj, self.rows, self.peaks, len(self.rows["t"]), self.data.bodies_last)
 
-    def finish(self) -> RunData:
-        data, rows = self.data, self.rows
-        data.events.sort(key=lambda e: (e.t, e.cycle))
+    def arrays(self) -> dict | None:
+        """The truth rows as TruthSeries' fields (None without a row)."""
+        rows = self.rows
         n = len(rows["t"])
-        if n:
-            arr = {
-                k: (v if k in ("configuration", "carrier") else np.array(v))
-                for k, v in rows.items()
-            }
-            arr["line_peak"] = {
-                k: np.array([d.get(i, np.nan) for i in range(n)]) for k, d in self.peaks.items()
-            }
+        if not n:
+            return None
+        arr = {
+            k: (v if k in ("configuration", "carrier") else np.array(v)) for k, v in rows.items()
+        }
+        arr["line_peak"] = {
+            k: np.array([d.get(i, np.nan) for i in range(n)]) for k, d in self.peaks.items()
+        }
+        return arr
+
+    def finish(self, arrays: dict | None = None) -> RunData:
+        """The RunData: its truth from the rows (or from `arrays`, rows made elsewhere)."""
+        data = self.data
+        data.events.sort(key=lambda e: (e.t, e.cycle))
+        arr = self.arrays() if arrays is None else arrays
+        if arr is not None:
             data.truth = TruthSeries(**arr)
         return data
 
@@ -245,8 +253,14 @@ class TraceSink:
     def close(self) -> None:
         pass
 
+    def adopt_rows(self, arrays: dict | None, last_truth, bodies_last: dict) -> None:
+        """Take the truth rows a second process built (edl_bench.bagproc.RemoteTrace)."""
+        self._arrays = arrays
+        self._data.last_truth = last_truth
+        self._data.bodies_last.update(bodies_last)
+
     def data(self) -> RunData:
-        return self._rows.finish()
+        return self._rows.finish(self.__dict__.get("_arrays"))
 
 
 def _truth_row(tr: Truth, rows: dict, peaks: dict, i: int, last: dict) -> None:

@@ -239,7 +239,8 @@ def run_inprocess_bench(scenario: str = "nominal") -> dict:
         local = run_inprocess(spec, 0, Path(tmp) / "bag_local", bag_process=False)
     from edl_bench.bagdata import TraceSink
 
-    summ = run_inprocess(spec, 0, None, trace=TraceSink(start="run"))
+    summ = run_inprocess(spec, 0, None, trace=TraceSink(start="run"))  # rows made aside
+    summ_local = run_inprocess(spec, 0, None, trace=TraceSink(start="run"), bag_process=False)
     n = loop["cycles"]
     return {
         "scenario": scenario,
@@ -258,6 +259,8 @@ def run_inprocess_bench(scenario: str = "nominal") -> dict:
         "recorded_local_ratio": local["sim_time_s"] / local["wall_time_s"],
         "summary_wall_s": summ["wall_time_s"],
         "summary_ratio": summ["sim_time_s"] / summ["wall_time_s"],
+        "summary_local_wall_s": summ_local["wall_time_s"],
+        "summary_local_ratio": summ_local["sim_time_s"] / summ_local["wall_time_s"],
     }
 
 
@@ -292,7 +295,10 @@ def main_inprocess() -> int:
     )
     print(
         f"  summary only (edl run --record summary: the truth snapshot every cycle, no bag): "
-        f"{r['summary_wall_s']:.2f} s wall -> x{r['summary_ratio']:.0f} real time"
+        f"{r['summary_wall_s']:.2f} s wall -> x{r['summary_ratio']:.0f} real time (the rows "
+        f"in the loop's own process: {r['summary_local_wall_s']:.2f} s -> "
+        f"x{r['summary_local_ratio']:.0f}, "
+        f"{r['summary_local_wall_s'] / r['summary_wall_s']:.2f} times as long)"
     )
     print(f"{r['no_recording_ratio']:.1f}")
     return 0

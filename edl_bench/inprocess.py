@@ -154,7 +154,9 @@ def run_inprocess(
     for (edl_bench.checkpoints.Writer: into its own directory, with or without a bag);
     `start`: fly on from a checkpoint (its cores, spec and seed; edl_bench.checkpoints.load);
     `bag_process`: write the bag from a second process (edl_bench.bagproc: the same bytes;
-    None, the default: wherever it can be, without a live view), or in this one (False)."""
+    None, the default: wherever it can be, without a live view), or in this one (False);
+    without a bag, the same for a trace's truth rows (a trace from the run's start or from
+    entry: the same data)."""
     if start is not None:
         spec, seed = start.spec, start.seed
         sim, radar = start.sim, start.radar
@@ -179,6 +181,12 @@ def run_inprocess(
             views = SceneViews.from_files(sim.env, sim.vehicle, spec.truth.files.get("radar"))
         if live is None and (bagproc.available() if bag_process is None else bag_process):
             bag = bagproc.RemoteBag(bag, sim, views)  # the bag on the second core
+    elif (
+        trace is not None
+        and trace.start in ("run", "entry")
+        and (bagproc.available() if bag_process is None else bag_process)
+    ):
+        trace = bagproc.RemoteTrace(trace, sim)  # the trace's truth rows on the second core
     sink = _Sinks([x for x in (bag, trace) if x is not None], bag)
     if live is not None and live_wait_s > 0:
         live.wait_for_client(live_wait_s)

@@ -327,3 +327,40 @@ def make_work(nb: int) -> Work:
         np.zeros((6, 6)),
         np.zeros(6),
     )
+
+
+@njit
+def pack_cycle(
+    y: np.ndarray, ib: np.ndarray, diag_l: np.ndarray, fb: np.ndarray, seen: np.ndarray,
+    out: np.ndarray,
+) -> int:  # fmt: skip
+    """A cycle's state as one int64 buffer, for a second process that builds its truth
+    (edl_bench.bagproc): the bits of y, ib and the bits of diag_l whole, then the indices
+    of the float buffer's entries whose bits differ from `seen`, then their bits (compared
+    as integers, so a -0.0 and a NaN are told apart); `seen` is updated. Returns the length
+    used (`out` holds at least len(y) + len(ib) + diag_l.size + 2 len(fb))."""
+    yb, fbb, sb = y.view(np.int64), fb.view(np.int64), seen.view(np.int64)
+    dl = diag_l.reshape(-1).view(np.int64)
+    o = 0
+    for j in range(yb.shape[0]):
+        out[o] = yb[j]
+        o += 1
+    for j in range(ib.shape[0]):
+        out[o] = ib[j]
+        o += 1
+    for j in range(dl.shape[0]):
+        out[o] = dl[j]
+        o += 1
+    k = 0
+    for j in range(fbb.shape[0]):
+        if fbb[j] != sb[j]:
+            k += 1
+    v = o + k
+    for j in range(fbb.shape[0]):
+        if fbb[j] != sb[j]:
+            sb[j] = fbb[j]
+            out[o] = j
+            out[v] = fbb[j]
+            o += 1
+            v += 1
+    return v

@@ -143,3 +143,78 @@ def test_a_killed_loop_leaves_a_finished_bag_and_no_writer(tmp_path):
         ps = subprocess.run(["pgrep", "-f", str(bag)], capture_output=True, text=True).stdout
         time.sleep(0.1)
     assert ps.strip() == "", f"processes of the killed run remain: {ps}"
+
+
+def _trace_data(remote: bool, progress=None):
+    from edl_bench.bagdata import TraceSink
+
+    trace = TraceSink(start="run")
+    run_inprocess(
+        load_scenario("drop"), 0, None, trace=trace, bag_process=remote, progress=progress
+    )
+    return trace.data()
+
+
+def _same_truth_series(a, b) -> None:
+    import dataclasses
+
+    import numpy as np
+
+    for f in dataclasses.fields(a):
+        x, y = getattr(a, f.name), getattr(b, f.name)
+        if isinstance(x, dict):
+            assert list(x) == list(y), f.name
+            for k in x:
+                assert x[k].dtype == y[k].dtype and x[k].tobytes() == y[k].tobytes(), (f.name, k)
+        elif isinstance(x, np.ndarray):
+            assert x.dtype == y.dtype and x.shape == y.shape, f.name
+            assert x.tobytes() == y.tobytes(), f.name
+        else:
+            assert x == y, f.name
+
+
+def test_a_summary_traced_by_the_second_process_is_the_loops_trace():
+    """`edl run --record summary` without a bag: the trace's truth rows are made by the
+    second process from each cycle's state (bagproc.RemoteTrace); the run's data equals
+    that of the trace made in the loop, row for row and bit for bit."""
+    seen = set()
+
+    def look(sim):
+        seen.update(p.name for p in mp.active_children())
+
+    local, remote = _trace_data(False), _trace_data(True, progress=look)
+    assert "edl-bag-writer" in seen  # the rows were made aside
+    assert len(remote.truth.t) == len(local.truth.t) > 1000
+    _same_truth_series(local.truth, remote.truth)
+    assert remote.events == local.events and remote.phases == local.phases
+    assert repr(remote.touchdown) == repr(local.touchdown) and remote.touchdown is not None
+    assert [r.cycle for r in remote.radar] == [r.cycle for r in local.radar]
+    assert repr(remote.last_truth) == repr(local.last_truth)
+    assert list(remote.bodies_last) == list(local.bodies_last)
+    assert repr(remote.bodies_last) == repr(local.bodies_last)
+
+
+def test_an_error_in_the_trace_s_process_stops_the_run_with_it(monkeypatch):
+    from sim_node import outputs
+
+    snapshot = outputs.truth_snapshot
+
+    def failing(*args):  # the second process imports it when it starts (forked)
+        if args[7] >= 500:
+            raise ValueError(f"snapshot failed at cycle {args[7]}")
+        return snapshot(*args)
+
+    monkeypatch.setattr(outputs, "truth_snapshot", failing)
+    with pytest.raises(bagproc.BagWriterError, match="trace's process stopped.*cycle 500"):
+        _trace_data(True)
+
+
+def test_a_trace_from_mortar_fire_stays_in_the_loop():
+    """The Monte Carlo's trace starts at the cycle the flight software fires the mortar:
+    its snapshot is built at the event, from the sim, so it is not made aside."""
+    from edl_bench import cores
+    from edl_bench.bagdata import TraceSink
+
+    sim = cores.make_sim(load_scenario("drop"), 0)
+    with pytest.raises(ValueError, match="'run' or 'entry', not 'mortar_fire'"):
+        bagproc.RemoteTrace(TraceSink(start="mortar_fire"), sim)
