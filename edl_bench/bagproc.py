@@ -174,6 +174,11 @@ class _Remote:
             self._raise(None)
 
     def _raise(self, result) -> None:
+        if result is None:  # the process is gone: what it sent before it went, if anything
+            try:
+                result = self._result_r.recv() if self._result_r.poll(0.5) else None
+            except (EOFError, OSError):
+                result = None
         self._closed = True
         self._close_pipe()  # what still waits is not the writer's any more
         self._proc.join(5.0)

@@ -21,6 +21,7 @@ import time
 from pathlib import Path
 
 from edl_bench import bagproc, cores
+from edl_bench.bagdata import TraceSink
 from edl_bench.checkpoints import Start, Writer
 from edl_bench.scenario import RunSpec
 from edl_core.contract import Event, Status
@@ -182,7 +183,7 @@ def run_inprocess(
         if live is None and (bagproc.available() if bag_process is None else bag_process):
             bag = bagproc.RemoteBag(bag, sim, views)  # the bag on the second core
     elif (
-        trace is not None
+        isinstance(trace, TraceSink)
         and trace.start in ("run", "entry")
         and (bagproc.available() if bag_process is None else bag_process)
     ):
