@@ -23,7 +23,9 @@ exits.
 
 Used by edl_bench.inprocess.run_inprocess for a bag without a live view, where the
 platform can fork (the writer starts with the loop's modules already loaded);
-EDL_BAG_PROCESS=0 keeps the bag in the loop's process.
+EDL_BAG_PROCESS=0 keeps the bag in the loop's process. A run with no bag and a summary
+trace (`edl run --record summary`) uses the same second process for the trace's truth rows
+(RemoteTrace).
 """
 
 from __future__ import annotations
