@@ -208,6 +208,7 @@ class TraceSink:
             raise ValueError(f"TraceSink start {self.start!r}: one of {self.STARTS}")
         self._on = self.start == "run"
         self._sim = None
+        self._arrays = None  # truth rows made by a second process (adopt_rows), if any
 
     def wants_truth(self, sim) -> bool:
         if not self._on:
@@ -260,7 +261,7 @@ class TraceSink:
         self._data.bodies_last.update(bodies_last)
 
     def data(self) -> RunData:
-        return self._rows.finish(self.__dict__.get("_arrays"))
+        return self._rows.finish(self._arrays)
 
 
 def _truth_row(tr: Truth, rows: dict, peaks: dict, i: int, last: dict) -> None:

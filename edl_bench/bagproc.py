@@ -356,8 +356,7 @@ def _serve(fd_r, fd_w, result, target, env, views):
     from sim_node.outputs import truth_snapshot
 
     os.close(fd_w)  # this process's copy of the loop's end: a dead loop then reads as EOF
-    sink = target
-    writer = sink.writer
+    writer = target.writer
     error = None
     try:
         model = train = truth = dy = diag_b = None
@@ -383,11 +382,11 @@ def _serve(fd_r, fd_w, result, target, env, views):
                         dy = np.zeros_like(y)
                     dyn.diagnose(t, y, model, dy, diag_b, diag_l)
                     truth = truth_snapshot(train, y, model, diag_b, diag_l, env, t, cycle, power)
-                    sink.put("truth/state", truth)
+                    target.put("truth/state", truth)
                 elif kind == V:
                     _, stamp, t = op
-                    sink.put("/tf", views.frames(truth, stamp), t)
-                    sink.put("viz/markers", views.markers(truth, stamp, train.lines), t)
+                    target.put("/tf", views.frames(truth, stamp), t)
+                    target.put("viz/markers", views.markers(truth, stamp, train.lines), t)
                 else:  # M: a new train and model (its layout and buffers)
                     _, train, lay, fb, ib, ny = op
                     model = from_buffers(fb, ib, lay)
