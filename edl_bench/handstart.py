@@ -29,12 +29,14 @@ from pathlib import Path
 
 from edl_bench.cores import validate
 from edl_bench.dds import (
+    PROFILE_VARS,
     DdsError,
     DdsOptIn,
     add_dds_options,
     domain_id_arg,
     env_script,
     opt_in,
+    recorder_profile,
     write_profile,
 )
 from edl_bench.harness import node_command, params_yaml, recorder_command
@@ -89,7 +91,10 @@ def write_recipe(
     # lock-step: the sim waits while the recorder lags (sim_node.node; as edl run's bench)
     params["sim_node"]["recorder_lag"] = RECORDER_LAG
     # the nodes whose every-cycle streams it keeps up with (the slowest: edl_ros.recorder)
-    commands = {"recorder": recorder_command(bag, progress_of=sorted(params))}
+    # the recorder on its own profile: its ports' health check (edl_bench.dds)
+    rec_profile = recorder_profile(profile, out)
+    rec_env = [f"{k}={rec_profile}" for k in PROFILE_VARS]
+    commands = {"recorder": ["env", *rec_env, *recorder_command(bag, progress_of=sorted(params))]}
     for node, p in params.items():
         f = out / f"{node}.yaml"
         f.write_text(params_yaml(p))

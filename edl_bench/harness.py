@@ -2,9 +2,10 @@
 
 One `Harness` is one bench session: a leased ROS_DOMAIN_ID, the DDS settings that keep
 every process on loopback and shared memory (edl_bench.dds; or an explicit opt-in for a
-flight computer), a private work directory, processes of this venv started with generated
-ROS params files (`--ros-args --params-file`) and logs in <out>/logs/, watched until the
-main process ends. If a process dies it says which (with its log tail), stops the rest,
+flight computer; the recorder on the same with a longer port health check), a private
+work directory, processes of this venv started with generated ROS params files
+(`--ros-args --params-file`) and logs in <out>/logs/, watched until the main process
+ends. If a process dies it says which (with its log tail), stops the rest,
 closes the bag cleanly (SIGINT to the recorder, last) and raises BenchError; no process
 outlives it, and the shared-memory files its processes leave (a SIGKILLed one leaves its
 segment) are removed when provably stale (edl_bench.shm). `edl run`
@@ -31,7 +32,7 @@ from typing import Any
 import yaml
 
 from edl_bench import shm
-from edl_bench.dds import LOOPBACK_PROFILE, DdsOptIn, dds_env, write_profile
+from edl_bench.dds import LOOPBACK_PROFILE, DdsOptIn, dds_env, recorder_profile, write_profile
 from edl_ros.topics import NAMESPACE, Topic
 
 DOMAIN_LOCK_DIR = Path(tempfile.gettempdir()) / "edl-bench-domains"
@@ -208,11 +209,14 @@ class Harness:
         self.work = Path(tempfile.mkdtemp(prefix="edl-bench-"))
         try:
             self.profile = write_profile(dds, self.work)  # DdsError before anything starts
+            # the recorder's own: its ports' health check (edl_bench.dds)
+            self.recorder_profile = recorder_profile(self.profile, self.work)
             self.lease = DomainLease(domain_id=domain_id)
         except Exception:
             shutil.rmtree(self.work, ignore_errors=True)
             raise
         self.env = bench_env(self.lease.domain_id, self.profile)
+        self.recorder_env = bench_env(self.lease.domain_id, self.recorder_profile)
         self.log_dir = self.out / "logs"
         self.log_dir.mkdir(parents=True, exist_ok=True)
         self.procs: dict[str, Proc] = {}
@@ -240,8 +244,10 @@ class Harness:
     def params_file(self, name: str, params: dict[str, Any]) -> Path:
         return self.write(f"{name}.params.yaml", params_yaml(params))
 
-    def start(self, name: str, cmd: list[str], log_name: str = "") -> Proc:
-        p = Proc(name, cmd, self.env, self.log_dir, log_name)
+    def start(
+        self, name: str, cmd: list[str], log_name: str = "", env: dict[str, str] | None = None
+    ) -> Proc:
+        p = Proc(name, cmd, self.env if env is None else env, self.log_dir, log_name)
         self.procs[name] = p
         return p
 
@@ -274,7 +280,9 @@ class Harness:
     ) -> Proc:
         tf = self.write("topics.yaml", yaml.safe_dump(topic_list(topics)))
         cf = self.write("custom.json", json.dumps(custom)) if custom else None
-        return self.start("recorder", recorder_command(bag_dir, tf, cf, progress_of))
+        return self.start(
+            "recorder", recorder_command(bag_dir, tf, cf, progress_of), env=self.recorder_env
+        )
 
     def module(self, name: str, module: str, args: list[str]) -> Proc:
         return self.start(name, [str(BIN / "python"), "-m", module, *args, *ros_args(name)])

@@ -9,6 +9,8 @@ import threading
 import time
 from pathlib import Path
 
+from edl_bench import shm
+
 
 def recorder_pid(out) -> int | None:
     """The pid of the recorder process writing to `out` (its command line names it)."""
@@ -24,10 +26,27 @@ def recorder_pid(out) -> int | None:
     return None
 
 
-def stop_once_recording(out: Path, seconds: float, min_bytes: int = 20_000) -> list[int]:
+def listening_ports(pid: int) -> dict[str, int | None]:
+    """The Fast DDS shared-memory ports process `pid` listens on (those whose lock files it
+    holds), each with the inode of its file in /dev/shm (None if gone). A port another
+    process took for dead is removed and made anew under the same name: a new inode."""
+    out: dict[str, int | None] = {}
+    for base in sorted(b for b in shm.held(pid) if b.startswith("fastrtps_port")):
+        try:
+            out[base] = (shm.SHM_DIR / base).stat().st_ino
+        except OSError:
+            out[base] = None
+    return out
+
+
+def stop_once_recording(
+    out: Path, seconds: float, min_bytes: int = 20_000, ports: dict | None = None
+) -> list[int]:
     """In a thread: once the recorder writing to `out` has written `min_bytes` (past its
     header and first flush: messages flow), stop it for `seconds`, then let it go on.
-    Returns the list the pid is appended to when it was stopped."""
+    Returns the list the pid is appended to when it was stopped. `ports`, if given, gets
+    the recorder's listening ports as it was stopped ("before") and as it goes on
+    ("after"), each with its file's inode (listening_ports)."""
     stopped: list[int] = []
 
     def run() -> None:
@@ -38,7 +57,14 @@ def stop_once_recording(out: Path, seconds: float, min_bytes: int = 20_000) -> l
             if pid and mcaps and mcaps[0].stat().st_size > min_bytes:
                 os.kill(pid, signal.SIGSTOP)
                 stopped.append(pid)
+                if ports is not None:
+                    ports["before"] = listening_ports(pid)
                 time.sleep(seconds)
+                if ports is not None:
+                    ports["after"] = {
+                        b: (shm.SHM_DIR / b).stat().st_ino if (shm.SHM_DIR / b).exists() else None
+                        for b in ports["before"]
+                    }
                 os.kill(pid, signal.SIGCONT)
                 return
             time.sleep(0.02)

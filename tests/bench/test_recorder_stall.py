@@ -59,12 +59,26 @@ def _missing(bag: Path, n: int) -> dict[str, tuple]:
 
 
 def test_a_recorder_stopped_mid_run_loses_no_cycle(drop_inprocess, tmp_path):
+    """... and Fast DDS keeps the stopped recorder's shared-memory ports. With its default
+    port health check (1 s) the other processes took the stopped recorder for dead and
+    made its ports anew under their names during every such stop; the recorder and its
+    writers then usually found each other again, but in about one run in ten the
+    recorder was left on a port no one wrote to (this test failed with the recorder
+    making no progress for 30 s after the stop). The recorder's profile sets the check of
+    its own ports to 10 s (edl_bench.dds.recorder_profile), which a stop of up to about
+    6 s never trips."""
     out = tmp_path / "bench"
-    stopped = stop_once_recording(out, 4.0, min_bytes=200_000)
+    ports: dict = {}
+    stopped = stop_once_recording(out, 4.0, min_bytes=200_000, ports=ports)
     t0 = time.monotonic()
     res = run_bench(load_scenario("drop"), 0, out)
     elapsed = time.monotonic() - t0
     assert stopped, "the recorder was never seen recording"
+    assert ports["before"], "the recorder held no shared-memory port while stopped"
+    assert ports["after"] == ports["before"], (
+        "the stopped recorder's shared-memory ports were made anew (name: inode) "
+        f"{ports['before']} -> {ports['after']}"
+    )
     # the sim held the run for it (a 4 s stop is some 1500 cycles: more than the lag)
     assert res["recorder_holds"] >= 1 and res["recorder_wait_s"] > 1.0, res
     # each process's CPU time, read from /proc: some for each, none beyond two full cores

@@ -99,6 +99,47 @@ def test_the_opt_in_profile_adds_one_interface_and_the_peers(tmp_path):
     assert "OPT-IN" in path.read_text()
 
 
+def _canonical(root: ET.Element) -> str:
+    ET.indent(root)
+    return ET.tostring(root, encoding="unicode")
+
+
+@pytest.mark.parametrize("opt_in", [False, True])
+def test_the_recorder_s_profile_differs_only_in_its_ports_health_check(tmp_path, opt_in):
+    """The recorder's profile is the bench's (the default or the opt-in) with one element
+    more: the shared-memory transport's health check, right after its type; the nodes'
+    profile has none (Fast DDS's 1 s)."""
+    base = dds.LOOPBACK_PROFILE
+    if opt_in:
+        base = tmp_path / "opt.xml"
+        base.write_text(dds.opt_in_profile(dds.DdsOptIn("eth7", ("10.0.0.2",))))
+    assert ET.parse(base).getroot().find(".//d:healthy_check_timeout_ms", NS) is None
+    out = tmp_path / "rec"
+    out.mkdir()
+    path = dds.recorder_profile(base, out)
+    assert path.parent == out.resolve() and path.name.endswith("_recorder.xml")
+    rec = ET.parse(path).getroot()
+    shm_ = [
+        d
+        for d in rec.iterfind(".//d:transport_descriptor", NS)
+        if d.findtext("d:type", namespaces=NS) == "SHM"
+    ]
+    assert len(shm_) == 1
+    tags = [c.tag.split("}")[1] for c in shm_[0]]
+    assert tags == ["transport_id", "type", "healthy_check_timeout_ms"]
+    assert int(shm_[0][2].text) == dds.RECORDER_PORT_HEALTH_CHECK_MS == 10_000
+    shm_[0].remove(shm_[0][2])
+    assert _canonical(rec) == _canonical(ET.parse(base).getroot())
+
+
+def test_a_profile_without_one_shared_memory_transport_gets_no_recorder_profile(tmp_path):
+    text = dds.LOOPBACK_PROFILE.read_text().replace("<type>SHM</type>", "<type>UDPv6</type>")
+    bad = tmp_path / "bad.xml"
+    bad.write_text(text)
+    with pytest.raises(dds.DdsError, match="expected one SHM transport descriptor, found 0"):
+        dds.recorder_profile(bad, tmp_path)
+
+
 @pytest.mark.parametrize(
     "iface,peers,message",
     [
