@@ -66,10 +66,14 @@ def test_a_recorder_stopped_mid_run_loses_no_cycle(drop_inprocess, tmp_path):
     recorder was left on a port no one wrote to (this test failed with the recorder
     making no progress for 30 s after the stop). The recorder's profile sets the check of
     its own ports to 10 s (edl_bench.dds.recorder_profile), which a stop of up to about
-    6 s never trips."""
+    6 s never trips.
+
+    The stop comes once the bag holds 20 kB (its first chunk), early in the drop's 1539
+    cycles: stopped once it held 200 kB, the recorder was once stopped so late that the
+    sim never needed to hold the run for it (`recorder_holds` 0)."""
     out = tmp_path / "bench"
     ports: dict = {}
-    stopped = stop_once_recording(out, 4.0, min_bytes=200_000, ports=ports)
+    stopped = stop_once_recording(out, 4.0, ports=ports)
     t0 = time.monotonic()
     res = run_bench(load_scenario("drop"), 0, out)
     elapsed = time.monotonic() - t0
