@@ -224,6 +224,12 @@ class Harness:
         self.restarts: dict[str, int] = {}
         self._shm: set[str] = set()  # segments and ports whose locks our processes held
         self._shm_sampled = 0.0
+        self._t0 = time.monotonic()
+        self._ports: dict[int, dict[str, int]] = {}  # pid -> its listening ports' inodes
+        # "<process>: <port> made anew at <t> s": a live process's shared-memory port
+        # replaced under its name, as Fast DDS does when it takes the listener for dead
+        # (edl_bench.dds, RECORDER_PORT_HEALTH_CHECK_MS); said in the run's errors
+        self.port_renewals: list[str] = []
         shm.remove_stale(shm.domain_files(self.domain_id))  # a crashed lessee's ports
 
     def __enter__(self) -> Harness:
@@ -302,11 +308,16 @@ class Harness:
                 rc = p.poll()
                 if rc is None or rc == 0:
                     continue
-                raise BenchError(f"{name} died (exit code {rc})\n  {name} log tail:\n{p.tail()}")
+                raise BenchError(
+                    f"{name} died (exit code {rc})\n  {name} log tail:\n{p.tail()}"
+                    + self.renewals_text()
+                )
             if self.procs[main].poll() == 0:
                 return
             if time.monotonic() - t0 > limit_s:
-                raise BenchError(f"{main} did not finish within {limit_s:.0f} s")
+                raise BenchError(
+                    f"{main} did not finish within {limit_s:.0f} s" + self.renewals_text()
+                )
             time.sleep(period)
 
     def wait_exit(self, names: Iterable[str], timeout: float = 10.0) -> None:
@@ -320,14 +331,32 @@ class Harness:
                 raise BenchError(f"{name} exited with code {p.poll()} at the end\n{p.tail()}")
 
     def sample_shm(self, period_s: float = 0.0) -> None:
-        """Note which shared-memory segments and ports our live processes hold."""
+        """Note which shared-memory segments and ports our live processes hold, and any of
+        a live process's ports made anew since the last look (port_renewals)."""
         now = time.monotonic()
         if now - self._shm_sampled < period_s:
             return
         self._shm_sampled = now
-        for p in self.procs.values():
-            if p.poll() is None:
-                self._shm |= shm.held(p.pid)
+        for name, p in self.procs.items():
+            if p.poll() is not None:
+                continue
+            held = shm.held(p.pid)
+            self._shm |= held
+            inodes = shm.inodes(b for b in held if b.startswith("fastrtps_port"))
+            last = self._ports.get(p.pid, {})
+            for base, ino in sorted(inodes.items()):
+                if base in last and last[base] != ino:
+                    self.port_renewals.append(f"{name}: {base} made anew at {now - self._t0:.1f} s")
+            self._ports[p.pid] = {**last, **inodes}
+
+    def renewals_text(self) -> str:
+        """The port renewals seen, as a paragraph for an error message ('' if none)."""
+        if not self.port_renewals:
+            return ""
+        return (
+            "\n  DDS shared-memory ports made anew while their process lived (Fast DDS "
+            "took its listener for dead): " + "; ".join(self.port_renewals)
+        )
 
     def close(self) -> None:
         self.sample_shm()

@@ -211,11 +211,15 @@ def run_bench(
             if res.get("finish_reason") not in ("stalled", "deadline"):
                 raise
             tail = h.procs["sim_node"].tail()
-            raise BenchError(f"{res['detail']}\n  sim_node log tail:\n{tail}") from None
+            raise BenchError(
+                f"{res['detail']}\n  sim_node log tail:\n{tail}" + h.renewals_text()
+            ) from None
         res = read_json(result_file)
         h.wait_exit([n for n in nodes if n != "sim_node"])
     # each process's CPU time [s], up to its exit or stop (edl_bench.harness.Proc.cpu_s)
     res["cpu_s"] = {name: p.cpu_s for name, p in h.procs.items()}
+    # live processes' shared-memory ports Fast DDS made anew (edl_bench.harness)
+    res["dds_port_renewals"] = list(h.port_renewals)
     if pacing[0] != "realtime":
         check_recording(out, bench_nodes(spec), res.get("published"))
     return res

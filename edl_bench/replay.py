@@ -123,6 +123,7 @@ def run_replay(
             raise BenchError(f"replay failed: {exc}") from None
         h.wait_exit([NODES[node]])
         res = read_json(result_file)
+        res["dds_port_renewals"] = list(h.port_renewals)  # edl_bench.harness
     res.update(
         scenario=spec.name, seed=seed, bag=str(bag), node=node, wall_time_s=time.perf_counter() - t0
     )

@@ -66,6 +66,18 @@ def held(pid: int, shm_dir: Path = SHM_DIR) -> set[str]:
     return out
 
 
+def inodes(bases: Iterable[str], shm_dir: Path = SHM_DIR) -> dict[str, int]:
+    """The inode of each base name's file that exists (a file made anew under its name
+    gets a new one)."""
+    out = {}
+    for base in bases:
+        try:
+            out[base] = (shm_dir / base).stat().st_ino
+        except OSError:
+            continue
+    return out
+
+
 def in_use(shm_dir: Path = SHM_DIR) -> set[str]:
     """Names of files in `shm_dir` that a live process maps or holds open."""
     prefix = f"{shm_dir}/"

@@ -30,13 +30,9 @@ def listening_ports(pid: int) -> dict[str, int | None]:
     """The Fast DDS shared-memory ports process `pid` listens on (those whose lock files it
     holds), each with the inode of its file in /dev/shm (None if gone). A port another
     process took for dead is removed and made anew under the same name: a new inode."""
-    out: dict[str, int | None] = {}
-    for base in sorted(b for b in shm.held(pid) if b.startswith("fastrtps_port")):
-        try:
-            out[base] = (shm.SHM_DIR / base).stat().st_ino
-        except OSError:
-            out[base] = None
-    return out
+    bases = sorted(b for b in shm.held(pid) if b.startswith("fastrtps_port"))
+    found = shm.inodes(bases)
+    return {b: found.get(b) for b in bases}
 
 
 def stop_once_recording(
@@ -61,10 +57,8 @@ def stop_once_recording(
                     ports["before"] = listening_ports(pid)
                 time.sleep(seconds)
                 if ports is not None:
-                    ports["after"] = {
-                        b: (shm.SHM_DIR / b).stat().st_ino if (shm.SHM_DIR / b).exists() else None
-                        for b in ports["before"]
-                    }
+                    found = shm.inodes(ports["before"])
+                    ports["after"] = {b: found.get(b) for b in ports["before"]}
                 os.kill(pid, signal.SIGCONT)
                 return
             time.sleep(0.02)

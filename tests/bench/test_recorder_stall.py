@@ -83,6 +83,7 @@ def test_a_recorder_stopped_mid_run_loses_no_cycle(drop_inprocess, tmp_path):
         "the stopped recorder's shared-memory ports were made anew (name: inode) "
         f"{ports['before']} -> {ports['after']}"
     )
+    assert res["dds_port_renewals"] == []  # nor any other process's (edl_bench.harness)
     # the sim held the run for it (a 4 s stop is some 1500 cycles: more than the lag)
     assert res["recorder_holds"] >= 1 and res["recorder_wait_s"] > 1.0, res
     # each process's CPU time, read from /proc: some for each, none beyond two full cores
@@ -102,6 +103,7 @@ def test_a_recorder_starved_again_and_again_loses_nothing(drop_inprocess, tmp_pa
     stopped = stop_repeatedly(out, 1.5, 0.1, 12)
     res = run_bench(load_scenario("drop"), 0, out)
     assert len(stopped) >= 6, f"the recorder was stopped {len(stopped)} times, not 6 or more"
+    assert res["dds_port_renewals"] == []  # a 1.5 s stop tripped Fast DDS's 1 s check
     assert _missing(out, int(res["cycles"])) == {}
     assert first_difference(out, drop_inprocess, TOPICS) is None
 

@@ -8,7 +8,9 @@ from __future__ import annotations
 import fcntl
 import mmap
 import os
+import signal
 import subprocess
+import time
 import xml.etree.ElementTree as ET
 
 import pytest
@@ -237,3 +239,47 @@ def test_held_names_the_locks_a_process_holds(tmp_path):
     finally:
         for f in fds:
             f.close()
+
+
+def test_the_harness_says_when_a_live_process_s_port_was_made_anew(tmp_path):
+    """A port file replaced under its name while its listener lives (what Fast DDS does to
+    a listener it takes for dead) is noted with the process's name, and a run that then
+    fails says so in its error."""
+    import sys
+
+    from edl_bench.harness import BenchError, Harness
+
+    base = f"fastrtps_port{99000 + os.getpid() % 900}"  # outside every Fast DDS range
+    port, lock = shm.SHM_DIR / base, shm.SHM_DIR / f"{base}_el"
+    port.write_bytes(b"old")
+    lock.write_bytes(b"")
+    hold = (
+        "import fcntl, sys, time; f = open(sys.argv[1]); fcntl.flock(f, fcntl.LOCK_EX); "
+        "open(sys.argv[2], 'w').close(); time.sleep(30)"
+    )
+    ready = tmp_path / "ready"
+    try:
+        with Harness(tmp_path / "out") as h:
+            p = h.start("holder", [sys.executable, "-c", hold, str(lock), str(ready)])
+            for _ in range(200):
+                if ready.exists():
+                    break
+                time.sleep(0.05)
+            h.sample_shm()
+            assert h.port_renewals == [] and h.renewals_text() == ""
+            new = shm.SHM_DIR / f"{base}.new"
+            new.write_bytes(b"new")  # made while the old one exists: another inode
+            os.replace(new, port)
+            h.sample_shm()
+            assert len(h.port_renewals) == 1, h.port_renewals
+            assert h.port_renewals[0].startswith(f"holder: {base} made anew at ")
+            h.sample_shm()  # the same file at the next look: nothing more
+            assert len(h.port_renewals) == 1
+            os.kill(p.pid, signal.SIGKILL)
+            while p.poll() is None:
+                time.sleep(0.01)
+            with pytest.raises(BenchError, match=f"Fast DDS took its listener for dead.*{base}"):
+                h.watch("holder", limit_s=10.0)
+    finally:
+        for f in (port, lock):
+            f.unlink(missing_ok=True)
