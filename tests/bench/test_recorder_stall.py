@@ -61,8 +61,8 @@ def _missing(bag: Path, n: int) -> dict[str, tuple]:
 def test_a_recorder_stopped_mid_run_loses_no_cycle(drop_inprocess, tmp_path):
     """... and Fast DDS keeps the stopped recorder's shared-memory ports. With its default
     port health check (1 s) the other processes took the stopped recorder for dead and
-    made its ports anew under their names during every such stop; the recorder and its
-    writers then usually found each other again, but in about one run in ten the
+    made its ports anew under their names in most such stops (7 of 9); the recorder and
+    its writers then usually found each other again, but about one run in a dozen the
     recorder was left on a port no one wrote to (this test failed with the recorder
     making no progress for 30 s after the stop). The recorder's profile sets the check of
     its own ports to 10 s (edl_bench.dds.recorder_profile), which a stop of up to about
