@@ -286,6 +286,8 @@ class Harness:
     ) -> Proc:
         tf = self.write("topics.yaml", yaml.safe_dump(topic_list(topics)))
         cf = self.write("custom.json", json.dumps(custom)) if custom else None
+        # stale flow ports out of its way: it makes its own, with its own check (edl_bench.shm)
+        shm.remove_stale(shm.flow_files())
         return self.start(
             "recorder", recorder_command(bag_dir, tf, cf, progress_of), env=self.recorder_env
         )

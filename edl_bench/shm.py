@@ -17,8 +17,15 @@ stay locked by us while we unlink. The harness calls it with
 - the ports of its own ROS_DOMAIN_ID, which it leases (no other bench run uses them),
 - at teardown, segments of dead owners older than `MIN_AGE_S` (a crashed run's), so the
   creation window of a live one (lock file made, not yet locked) is never touched.
-The shared flow ports are left alone: another run may be opening one at any moment, and
-their number is bounded because they are reused by name.
+- just before it starts a recorder, the flow ports no live process uses (`flow_files`).
+  A flow port left by a killed process is reused by name by the next process that needs
+  one, with the port health check its maker had; the recorder must make its own, with its
+  longer check (edl_bench.dds, RECORDER_PORT_HEALTH_CHECK_MS): a stopped recorder's stale
+  flow port of 1 s was made anew under it. Another run may be making or opening a flow
+  port at that moment: from the moment it creates or opens any of the port's files, it
+  holds that file open or mapped, so the port is in use and kept.
+Otherwise the shared flow ports are left alone; their number is bounded because they are
+reused by name.
 """
 
 from __future__ import annotations
@@ -35,6 +42,19 @@ MIN_AGE_S = 60.0
 PORT_BASE, DOMAIN_GAIN = 7400, 250
 _SEGMENT = re.compile(r"^fastrtps_[0-9a-f]{16}$")
 _LOCK = re.compile(r"^(fastrtps_(?:[0-9a-f]{16}|port\d+))_(?:el|sl)$")
+
+
+FLOW_PORTS = range(7000, 7400)  # the processes' "unique flow" ports, shared by every domain
+
+
+def flow_files(shm_dir: Path = SHM_DIR) -> set[str]:
+    """Base names of the flow ports present in `shm_dir`."""
+    out = set()
+    for name in _listdir(shm_dir):
+        m = re.match(r"^(?:sem\.)?fastrtps_port(\d+)(?:_el|_sl|_mutex)?$", name)
+        if m and int(m.group(1)) in FLOW_PORTS:
+            out.add(f"fastrtps_port{m.group(1)}")
+    return out
 
 
 def domain_ports(domain_id: int) -> range:

@@ -224,6 +224,8 @@ def test_what_the_harness_picks_for_removal(tmp_path):
     _touch(tmp_path, f"fastrtps_port{lo + 11}", f"sem.fastrtps_port{lo + 13}_mutex")
     _touch(tmp_path, f"fastrtps_port{lo + 250 + 11}", "fastrtps_port7003")  # other domain, flow
     assert shm.domain_files(d, tmp_path) == {f"fastrtps_port{lo + 11}", f"fastrtps_port{lo + 13}"}
+    _touch(tmp_path, "fastrtps_port7399_el", "sem.fastrtps_port7400_mutex")
+    assert shm.flow_files(tmp_path) == {"fastrtps_port7003", "fastrtps_port7399"}
     old, new = "fastrtps_" + "1" * 16, "fastrtps_" + "2" * 16
     _touch(tmp_path, old, f"{old}_el", age_s=2 * shm.MIN_AGE_S)
     _touch(tmp_path, new, f"{new}_el")
