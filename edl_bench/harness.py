@@ -351,6 +351,15 @@ class Harness:
                     self.port_renewals.append(f"{name}: {base} made anew at {now - self._t0:.1f} s")
             self._ports[p.pid] = {**last, **inodes}
 
+    def tails(self, names: Iterable[str], n: int = 6) -> str:
+        """The last `n` log lines of each named process, as paragraphs for an error message
+        (those of a stalled run's other processes say where each one stood)."""
+        return "".join(
+            f"\n  {name} log tail:\n{self.procs[name].tail(n)}"
+            for name in names
+            if name in self.procs and not self.procs[name].log.closed
+        )
+
     def renewals_text(self) -> str:
         """The port renewals seen, as a paragraph for an error message ('' if none)."""
         if not self.port_renewals:

@@ -211,8 +211,9 @@ def run_bench(
             if res.get("finish_reason") not in ("stalled", "deadline"):
                 raise
             tail = h.procs["sim_node"].tail()
+            others = h.tails(n for n in h.procs if n != "sim_node")  # where each one stood
             raise BenchError(
-                f"{res['detail']}\n  sim_node log tail:\n{tail}" + h.renewals_text()
+                f"{res['detail']}\n  sim_node log tail:\n{tail}{others}" + h.renewals_text()
             ) from None
         res = read_json(result_file)
         h.wait_exit([n for n in nodes if n != "sim_node"])

@@ -120,7 +120,10 @@ def run_replay(
         try:
             h.watch("player", limit_s=3600.0)
         except BenchError as exc:
-            raise BenchError(f"replay failed: {exc}") from None
+            # the node under replay's and the recorder's last lines too (the player's, or
+            # the process that died, are in exc)
+            others = h.tails([NODES[node], "recorder"])
+            raise BenchError(f"replay failed: {exc}{others}") from None
         h.wait_exit([NODES[node]])
         res = read_json(result_file)
         res["dds_port_renewals"] = list(h.port_renewals)  # edl_bench.harness

@@ -96,6 +96,8 @@ def test_a_stalled_lock_step_names_the_topic(tmp_path):
             pass
     assert p.returncode != 0
     assert "lock-step stalled" in err and "fsw/command" in err, err
+    # and where the other processes stood: their last log lines
+    assert "fsw_node log tail:" in err and "recorder log tail:" in err, err
     time.sleep(0.5)
     assert _tagged_pids(tag) == {}
     assert len([m for m in read_messages(tmp_path / "run") if m.topic == "/edl/truth/state"]) > 100
