@@ -49,12 +49,7 @@ FLOW_PORTS = range(7000, 7400)  # the processes' "unique flow" ports, shared by 
 
 def flow_files(shm_dir: Path = SHM_DIR) -> set[str]:
     """Base names of the flow ports present in `shm_dir`."""
-    out = set()
-    for name in _listdir(shm_dir):
-        m = re.match(r"^(?:sem\.)?fastrtps_port(\d+)(?:_el|_sl|_mutex)?$", name)
-        if m and int(m.group(1)) in FLOW_PORTS:
-            out.add(f"fastrtps_port{m.group(1)}")
-    return out
+    return _port_files(FLOW_PORTS, shm_dir)
 
 
 def domain_ports(domain_id: int) -> range:
@@ -122,10 +117,17 @@ def in_use(shm_dir: Path = SHM_DIR) -> set[str]:
 
 def domain_files(domain_id: int, shm_dir: Path = SHM_DIR) -> set[str]:
     """Base names of the ports of this domain present in `shm_dir`."""
-    ports = domain_ports(domain_id)
+    return _port_files(domain_ports(domain_id), shm_dir)
+
+
+_PORT_FILE = re.compile(r"^(?:sem\.)?fastrtps_port(\d+)(?:_el|_sl|_mutex)?$")
+
+
+def _port_files(ports: range, shm_dir: Path) -> set[str]:
+    """Base names of the ports numbered in `ports` of which some file is in `shm_dir`."""
     out = set()
     for name in _listdir(shm_dir):
-        m = re.match(r"^(?:sem\.)?fastrtps_port(\d+)(?:_el|_sl|_mutex)?$", name)
+        m = _PORT_FILE.match(name)
         if m and int(m.group(1)) in ports:
             out.add(f"fastrtps_port{m.group(1)}")
     return out
