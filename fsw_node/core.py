@@ -53,7 +53,6 @@ from edl_core.contract import (
 from edl_core.names import Ev
 from edl_core.names import FswPhase as FP  # the sequencer's phases
 from edl_core.params import Opt, Qty, load, read_yaml
-from edl_core.rotation import norm
 
 from .config import EdlConfig, load_edl_config
 from .faults import FaultReporter, check_discrete, check_imu_force, check_radar
@@ -316,7 +315,7 @@ class FlightSoftware:
                 self.mass.event(f.name)
         cmd.radar_power = self.radar_power
         if self.edl:
-            state = self.nav.state(k)
+            state = self.nav.state(k, outputs_current=True)  # as _inputs left it
             self._control(cmd, state)
             nav = solution(self.nav, state, self.radar_update)
         else:
@@ -372,9 +371,9 @@ class FlightSoftware:
         if radar_ok is not None and radar_ok.powered and self.radar_power:
             self.radar_update = self.nav.update_radar(radar_ok)
         faults += self._radar_faults(radar_ok)
-        h = nav.altitude()
-        speed = norm(nav.v_rel())
-        a = self.sound(nav.altitude_above_datum())
+        # as nav.altitude(), norm(nav.v_rel()), nav.altitude_above_datum(): one call
+        h, h_datum, speed = nav.cycle_outputs()
+        a = self.sound(h_datum)
         upd = self.radar_update
         legs = list(disc_ok.leg_contact) if disc_ok is not None else None
         td = self.p.seq["touchdown"]

@@ -1,8 +1,12 @@
 """The navigation's numeric kernels, compiled (edl_core.jit; EDL_NO_JIT=1 runs them as
-plain Python): one strapdown interval with its covariance propagation, in place.
+plain Python): one strapdown interval with its covariance propagation, in place; an IMU
+interval taken from the IMU's axes through it (`imu_interval`); and what a cycle reads of
+the navigated state (`cycle_outputs`).
 
 The equations are navigation.py's (module doc there); this is their allocation-free form.
 Phi = I + F dt has only four non-identity blocks, so Phi P Phi^T is formed block by block.
+Where navigation.py forms a product with numpy (the mount rotation of the increments,
+|r|, |v_rel|), the kernels call numpy's own BLAS (edl_core.blas), so they give its bits.
 """
 
 from __future__ import annotations
@@ -11,6 +15,7 @@ import math
 
 import numpy as np
 
+from edl_core import blas
 from edl_core.jit import njit
 
 # Numerical threshold (not physical): below this rotation angle [rad] the series form of
@@ -131,6 +136,66 @@ def strapdown_step(
 
 
 @njit
+def imu_interval(
+    C: np.ndarray,
+    dth_imu: np.ndarray,
+    dv_imu: np.ndarray,
+    dt: float,
+    q: np.ndarray,
+    r: np.ndarray,
+    v: np.ndarray,
+    dth_prev: np.ndarray,
+    gm: float,
+    req: float,
+    j2: float,
+    P: np.ndarray,
+    Q: np.ndarray,
+    w: np.ndarray,
+    w_body: np.ndarray,
+    f_body: np.ndarray,
+) -> None:
+    """Navigator.propagate's interval (dt > 0): the increments rotated from IMU to body
+    axes (numpy's C @ x), the rate and specific force they give into w_body and f_body,
+    then strapdown_step over them."""
+    dth = np.empty(3)
+    dv = np.empty(3)
+    blas.gemv(C, dth_imu, dth)
+    blas.gemv(C, dv_imu, dv)
+    for i in range(3):
+        w_body[i] = dth[i] / dt
+        f_body[i] = dv[i] / dt
+    strapdown_step(q, r, v, dth_prev, dth, dv, dt, gm, req, j2, P, Q, w)
+
+
+@njit
+def cycle_outputs(
+    q: np.ndarray,
+    r: np.ndarray,
+    v: np.ndarray,
+    P: np.ndarray,
+    omega: float,
+    req: float,
+    rpol: float,
+    out: np.ndarray,
+) -> None:
+    """state_outputs into out[0:9], and what the sequencer's inputs read: out[9] |r| as
+    edl_core.rotation.norm forms it (numpy's r @ r), out[10] the height above the datum
+    ellipsoid (Navigator.altitude_above_datum), out[11] |v_rel| (norm of v - (0, 0, omega)
+    x r, the cross product as edl_core.rotation.cross forms it)."""
+    state_outputs(q, r, v, P, omega, out)
+    out[9] = math.sqrt(blas.dot(3, r, r))
+    x, y, z = r[0], r[1], r[2]
+    a, b = req, rpol
+    r2 = x * x + y * y + z * z
+    out[10] = math.sqrt(r2) - a * b / math.sqrt((b * b * (x * x + y * y) + a * a * z * z) / r2)
+    vr = np.empty(3)
+    vr[0] = v[0] - (0.0 * z - omega * y)
+    vr[1] = v[1] - (omega * x - 0.0 * z)
+    vr[2] = v[2] - (0.0 * y - 0.0 * x)
+    out[11] = math.sqrt(blas.dot(3, vr, vr))
+
+
+@njit
 def state_outputs(
     q: np.ndarray, r: np.ndarray, v: np.ndarray, P: np.ndarray, omega: float, out: np.ndarray
 ) -> None:
@@ -178,6 +243,11 @@ def warm_up() -> None:
     P, Q, w, z3 = np.eye(9), np.zeros((9, 9)), np.zeros((9, 9)), np.zeros(3)
     strapdown_step(q, r, v, z3.copy(), z3.copy(), z3.copy(), 1.0, 1.0, 1.0, 0.0, P, Q, w)
     state_outputs(q, r, v, P, 0.0, np.zeros(9))
+    imu_interval(
+        np.eye(3), z3.copy(), z3.copy(), 1.0, q, r, v, z3.copy(), 1.0, 1.0, 0.0, P, Q, w,
+        z3.copy(), z3.copy(),
+    )  # fmt: skip
+    cycle_outputs(q, r, v, P, 0.0, 1.0, 1.0, np.zeros(12))
     gravity_into(1.0, 0.0, 0.0, 1.0, 1.0, 0.0, np.zeros(3))
     from fsw_node import entry_kernel
 

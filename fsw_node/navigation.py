@@ -52,11 +52,18 @@ from edl_core.contract import RadarOut
 from edl_core.rotation import cross, dcm_from_quat, norm, normalized, rotated_by, skew
 
 from .config import NavParams, Uplink
-from .kernels import gravity_into, state_outputs, strapdown_step
+from .kernels import cycle_outputs, gravity_into, imu_interval, state_outputs, strapdown_step
 from .nav_state import NavState
 
 _I3 = np.eye(3)
 _I9 = np.eye(9)
+
+
+def _f64(a) -> np.ndarray:
+    """A contiguous float64 array of a (itself when it is one)."""
+    if type(a) is np.ndarray and a.dtype == np.float64 and a.flags.c_contiguous:
+        return a
+    return np.ascontiguousarray(a, dtype=float)
 
 
 def gravity(r: np.ndarray, gm: float, req: float, j2: float) -> np.ndarray:
@@ -93,6 +100,7 @@ class Navigator:
         self.P = np.diag([p.sigma_r0**2] * 3 + [p.sigma_v0**2] * 3 + [p.sigma_att0**2] * 3)
         self.spin = np.array([0.0, 0.0, p.omega])
         self.lever = p.radar_position - p.imu_position  # [m] IMU -> antenna, body
+        self._C = np.ascontiguousarray(p.C_body_imu, dtype=float)  # IMU -> body
         self.rejections = {"altitude": 0, "velocity": 0}
         self.t_radar: float | None = None  # last accepted radar update
         # radar qualification (update_radar): the consecutive valid altitudes seen before the
@@ -103,7 +111,7 @@ class Navigator:
         self.mass = math.nan
         self._q_dt, self._Q = math.nan, np.zeros((9, 9))
         self._work = np.zeros((9, 9))
-        self._out = np.zeros(9)
+        self._out = np.zeros(12)  # kernels.cycle_outputs
 
     # ------------------------------------------------------------------ propagation
     def propagate(
@@ -111,7 +119,7 @@ class Navigator:
     ) -> None:
         """Advance to t_end. With increments (IMU axes) over the last `dt` of the span, any
         earlier part of the span (a gap) is dead-reckoned first; without them, all of it."""
-        C = self.p.C_body_imu
+        C = self._C
         start = t_end - dt if dth_imu is not None else t_end
         if start - self.t > self.p.cycle_tolerance:
             self.dead_reckon(start - self.t)
@@ -119,9 +127,14 @@ class Navigator:
             return
         if dt <= 0.0:
             return
-        dth, dv = C @ dth_imu, C @ dv_imu
-        self.w_body, self.f_body = dth / dt, dv / dt
-        self._step(dth, dv, dt)
+        # as dth, dv = C @ dth_imu, C @ dv_imu; w_body, f_body = dth / dt, dv / dt, then
+        # self._step(dth, dv, dt): one compiled call (fsw_node.kernels), numpy's bits
+        p = self.p
+        self.w_body, self.f_body = w, f = np.empty(3), np.empty(3)
+        imu_interval(
+            C, _f64(dth_imu), _f64(dv_imu), float(dt), self.q, self.r, self.v, self.dth_prev,
+            p.gm, p.req, p.j2, self.P, self._process_noise(dt), self._work, w, f,
+        )  # fmt: skip
         self.t = t_end
         self._gap = 0.0
 
@@ -323,9 +336,22 @@ class Navigator:
         """[m/s] velocity relative to the rotating planet (and a still atmosphere), MCI."""
         return self.v - cross(self.spin, self.r)
 
-    def state(self, cycle: int) -> NavState:
+    def cycle_outputs(self) -> tuple[float, float, float]:
+        """(altitude(), altitude_above_datum(), |v_rel()|) in one compiled call, with what
+        state() reports besides (kept for `state(cycle, outputs_current=True)` until the
+        state next changes: the flight software's cycle reads both between the radar
+        update and the control)."""
         o = self._out
-        state_outputs(self.q, self.r, self.v, self.P, self.p.omega, o)
+        p = self.p
+        cycle_outputs(self.q, self.r, self.v, self.P, p.omega, p.req, p.rpol, o)
+        return o[9] - p.ground_radius, o[10], o[11]
+
+    def state(self, cycle: int, outputs_current: bool = False) -> NavState:
+        """The navigation state of `cycle`. `outputs_current`: cycle_outputs() was called
+        on this very state (nothing propagated or updated since)."""
+        o = self._out
+        if not outputs_current:
+            state_outputs(self.q, self.r, self.v, self.P, self.p.omega, o)
         o6, o7, o8 = o[6:9].tolist()
         # NavState(t=..., ...) without the constructor's call, fields in their order
         s = object.__new__(NavState)
