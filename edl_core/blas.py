@@ -13,7 +13,13 @@ names), with the arguments numpy passes:
   so a -0.0 sum comes out +0.0 as numpy's does);
 - `gemv(A, x, y)`: numpy's `A @ x` of a C-ordered (m, n) matrix into y (its matmul:
   `cblas_dgemv(ColMajor, Trans, n, m, 1.0, A, n, x, 1, 0.0, y, 1)`; a single row, m = 1,
-  with its dot loop, as numpy does).
+  with its dot loop, as numpy does);
+- `gemm(A, B, C, b_transposed)`: numpy's `A @ B` (or `A @ B.T`) of C-ordered matrices,
+  every dimension above 1, into C (its matmul:
+  `cblas_dgemm(RowMajor, NoTrans, NoTrans or Trans, m, p, n, 1.0, A, n, B, ldb, 0.0, C, p)`;
+  numpy takes A @ A.T with syrk instead, so B must not be A when transposed);
+- `outer(a, b, C)`: numpy's `a[:, None] @ b[None, :]` and a column times a 1x1 matrix
+  (a core dimension of 1: no BLAS, its plain loop, `0.0 + a[i] * b[j]`).
 
 The symbols are registered with LLVM by name (llvmlite's add_symbol), so the kernels that
 call them stay in numba's on-disk cache; the registration happens when this module is
@@ -33,7 +39,8 @@ from edl_core.jit import JIT_ENABLED, njit
 
 _DDOT = "scipy_cblas_ddot64_"
 _DGEMV = "scipy_cblas_dgemv64_"
-_COL_MAJOR, _TRANS = 102, 112  # CBLAS_ORDER, CBLAS_TRANSPOSE
+_DGEMM = "scipy_cblas_dgemm64_"
+_ROW_MAJOR, _COL_MAJOR, _NO_TRANS, _TRANS = 101, 102, 111, 112  # CBLAS_ORDER, _TRANSPOSE
 
 
 class BlasMissingError(RuntimeError):
@@ -59,7 +66,7 @@ if JIT_ENABLED:
     from numba.extending import intrinsic as _intrinsic
 
     _lib = ctypes.CDLL(str(openblas_path()))
-    for _name in (_DDOT, _DGEMV):
+    for _name in (_DDOT, _DGEMV, _DGEMM):
         _llvm.add_symbol(_name, ctypes.cast(getattr(_lib, _name), ctypes.c_void_p).value)
 
     _P = _t.CPointer(_t.float64)
@@ -69,6 +76,13 @@ if JIT_ENABLED:
         _t.void(
             _t.int32, _t.int32, _t.int64, _t.int64, _t.float64, _P, _t.int64, _P, _t.int64,
             _t.float64, _P, _t.int64,
+        ),
+    )  # fmt: skip
+    _dgemm = _t.ExternalFunction(
+        _DGEMM,
+        _t.void(
+            _t.int32, _t.int32, _t.int32, _t.int64, _t.int64, _t.int64, _t.float64, _P,
+            _t.int64, _P, _t.int64, _t.float64, _P, _t.int64,
         ),
     )  # fmt: skip
 
@@ -96,6 +110,15 @@ if JIT_ENABLED:
             return
         _dgemv(_COL_MAJOR, _TRANS, n, m, 1.0, _ptr(A), n, _ptr(x), 1, 0.0, _ptr(y), 1)
 
+    @njit
+    def gemm(A: np.ndarray, B: np.ndarray, C: np.ndarray, b_transposed: bool) -> None:
+        """numpy's A @ B (B.T if b_transposed) of C-ordered float64 matrices, into C."""
+        m, n = A.shape
+        p = B.shape[0] if b_transposed else B.shape[1]
+        tb = _TRANS if b_transposed else _NO_TRANS
+        ldb = n if b_transposed else p
+        _dgemm(_ROW_MAJOR, _NO_TRANS, tb, m, p, n, 1.0, _ptr(A), n, _ptr(B), ldb, 0.0, _ptr(C), p)
+
 else:
 
     def dot(n: int, x: np.ndarray, y: np.ndarray) -> float:
@@ -105,3 +128,16 @@ else:
     def gemv(A: np.ndarray, x: np.ndarray, y: np.ndarray) -> None:
         """numpy's A @ x into y (compilation off: numpy itself)."""
         y[:] = A @ x
+
+    def gemm(A: np.ndarray, B: np.ndarray, C: np.ndarray, b_transposed: bool) -> None:
+        """numpy's A @ B (B.T if b_transposed) into C (compilation off: numpy itself)."""
+        C[:] = A @ (B.T if b_transposed else B)
+
+
+@njit
+def outer(a: np.ndarray, b: np.ndarray, C: np.ndarray) -> None:
+    """numpy's product of a column and a row (a core dimension of 1), into C: its plain
+    loop, each element 0.0 + a[i] * b[j]."""
+    for i in range(a.shape[0]):
+        for j in range(b.shape[0]):
+            C[i, j] = 0.0 + a[i] * b[j]

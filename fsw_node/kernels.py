@@ -196,6 +196,56 @@ def cycle_outputs(
 
 
 @njit
+def kalman_apply(
+    P: np.ndarray,
+    H: np.ndarray,
+    y: np.ndarray,
+    Rm: np.ndarray,
+    Sinv: np.ndarray,
+    Pn: np.ndarray,
+    x: np.ndarray,
+) -> None:
+    """Navigator._apply's products with numpy's bits (the same calls numpy's matmul makes,
+    edl_core.blas): K = (P @ H.T) @ Sinv, x = K @ y, IKH = I - K @ H and
+    Pn = (IKH @ P) @ IKH.T + (K @ Rm) @ K.T, for H of shape (1, n) or (k, n) with
+    1 < k < n. A core dimension of 1 (the altitude's single row) is numpy's plain loop."""
+    n, k = P.shape[0], H.shape[0]
+    K = np.empty((n, k))
+    KH = np.empty((n, n))
+    KRKt = np.empty((n, n))
+    if k == 1:
+        col = np.empty(n)
+        blas.gemv(P, H[0], col)  # (n, n) @ (n, 1): matrix times vector
+        s, r = Sinv[0, 0], Rm[0, 0]
+        KR = np.empty(n)
+        for i in range(n):
+            K[i, 0] = 0.0 + col[i] * s  # (n, 1) @ (1, 1)
+            x[i] = 0.0 + K[i, 0] * y[0]  # (n, 1) @ (1,)
+            KR[i] = 0.0 + K[i, 0] * r  # (n, 1) @ (1, 1)
+        blas.outer(K[:, 0], H[0], KH)  # (n, 1) @ (1, n)
+        blas.outer(KR, K[:, 0], KRKt)  # (n, 1) @ (1, n)
+    else:
+        PHt = np.empty((n, k))
+        KR = np.empty((n, k))
+        blas.gemm(P, H, PHt, True)
+        blas.gemm(PHt, Sinv, K, False)
+        blas.gemv(K, y, x)
+        blas.gemm(K, H, KH, False)
+        blas.gemm(K, Rm, KR, False)
+        blas.gemm(KR, K, KRKt, True)
+    IKH = np.empty((n, n))
+    for i in range(n):
+        for j in range(n):
+            IKH[i, j] = (1.0 if i == j else 0.0) - KH[i, j]
+    T = np.empty((n, n))
+    blas.gemm(IKH, P, T, False)
+    blas.gemm(T, IKH, Pn, True)
+    for i in range(n):
+        for j in range(n):
+            Pn[i, j] = Pn[i, j] + KRKt[i, j]
+
+
+@njit
 def state_outputs(
     q: np.ndarray, r: np.ndarray, v: np.ndarray, P: np.ndarray, omega: float, out: np.ndarray
 ) -> None:
@@ -248,6 +298,9 @@ def warm_up() -> None:
         z3.copy(), z3.copy(),
     )  # fmt: skip
     cycle_outputs(q, r, v, P, 0.0, 1.0, 1.0, np.zeros(12))
+    for k in (1, 3):
+        H, e = np.ones((k, 9)), np.eye(k)
+        kalman_apply(P, H, np.zeros(k), e, e, np.empty((9, 9)), np.empty(9))
     gravity_into(1.0, 0.0, 0.0, 1.0, 1.0, 0.0, np.zeros(3))
     from fsw_node import entry_kernel
 

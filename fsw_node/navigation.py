@@ -52,11 +52,17 @@ from edl_core.contract import RadarOut
 from edl_core.rotation import cross, dcm_from_quat, norm, normalized, rotated_by, skew
 
 from .config import NavParams, Uplink
-from .kernels import cycle_outputs, gravity_into, imu_interval, state_outputs, strapdown_step
+from .kernels import (
+    cycle_outputs,
+    gravity_into,
+    imu_interval,
+    kalman_apply,
+    state_outputs,
+    strapdown_step,
+)
 from .nav_state import NavState
 
 _I3 = np.eye(3)
-_I9 = np.eye(9)
 
 
 def _f64(a) -> np.ndarray:
@@ -184,11 +190,11 @@ class Navigator:
     # ------------------------------------------------------------------ radar
     def _apply(self, H: np.ndarray, y: np.ndarray, Rm: np.ndarray, S: np.ndarray) -> None:
         """The update of a gated measurement; S = H P H^T + Rm, as _gated formed it."""
-        P = self.P
-        K = P @ H.T @ linalg.inv(S)
-        x = K @ y
-        IKH = _I9 - K @ H
-        self.P = IKH @ P @ IKH.T + K @ Rm @ K.T
+        # K = P @ H.T @ inv(S); x = K @ y; IKH = I - K @ H; P = IKH @ P @ IKH.T + K @ Rm @
+        # K.T: one compiled call with numpy's bits (fsw_node.kernels.kalman_apply)
+        Pn, x = np.empty((9, 9)), np.empty(9)
+        kalman_apply(_f64(self.P), _f64(H), _f64(y), _f64(Rm), _f64(linalg.inv(S)), Pn, x)
+        self.P = Pn
         self.r = self.r + x[0:3]
         self.v = self.v + x[3:6]
         self.q = rotated_by(x[6:9], self.q)

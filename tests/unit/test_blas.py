@@ -135,3 +135,51 @@ def test_the_navigators_cycle_outputs_match_its_methods(nav):
     s_kept, s_new = nav.state(3, outputs_current=True), nav.state(3)
     assert s_kept.v_enu.tolist() == s_new.v_enu.tolist()
     assert s_kept.altitude == s_new.altitude and s_kept.up_body.tolist() == s_new.up_body.tolist()
+
+
+@pytest.mark.parametrize(
+    "shape", [(9, 9, 9), (3, 9, 9), (9, 9, 3), (9, 3, 3), (9, 3, 9), (2, 5, 7)]
+)
+def test_gemm_is_numpys_matrix_product(shape):
+    rng = np.random.default_rng(sum(shape) + 1)
+    m, n, p = shape
+    C = np.empty((m, p))
+    for _ in range(1500):
+        A, B = _vectors(rng, 1, (m, n))[0], _vectors(rng, 1, (n, p))[0]
+        blas.gemm(A, B, C, False)
+        assert _bits(C) == _bits(A @ B)
+        Bt = np.ascontiguousarray(B.T)
+        blas.gemm(A, Bt, C, True)
+        assert _bits(C) == _bits(A @ Bt.T)
+
+
+def test_outer_is_numpys_product_over_a_core_dimension_of_one():
+    rng = np.random.default_rng(12)
+    C, c = np.empty((9, 9)), np.empty((9, 1))
+    for a, b in zip(_vectors(rng, 500, (9,)), _vectors(rng, 500, (9,)), strict=True):
+        blas.outer(a, b, C)
+        assert _bits(C) == _bits(a[:, None] @ b[None, :])
+        blas.outer(a, b[:1], c)
+        assert _bits(c) == _bits(a[:, None] @ b[:1].reshape(1, 1))
+    z = np.array([-0.0])
+    blas.outer(z, np.array([1.0]), c[:1])
+    assert _bits(c[:1]) == _bits(z[:, None] @ np.ones((1, 1)))  # +0.0, as numpy's loop
+
+
+@pytest.mark.parametrize("k", [1, 3])
+def test_kalman_apply_is_the_filters_numpy_update(k):
+    rng = np.random.default_rng(20 + k)
+    Pn, x = np.empty((9, 9)), np.empty(9)
+    for _ in range(1000):
+        L = rng.standard_normal((9, 9)) * 10.0 ** rng.uniform(-3, 3, 9)
+        P = L @ L.T
+        H = rng.standard_normal((k, 9)) * 10.0 ** rng.uniform(-2, 3, (k, 9))
+        y = rng.standard_normal(k) * 10.0
+        Rm = np.eye(k) * rng.uniform(0.01, 100.0)
+        Sinv = np.linalg.inv(H @ P @ H.T + Rm)
+        # Navigator._apply before the kernel
+        G = P @ H.T @ Sinv
+        IKH = np.eye(9) - G @ H
+        want_P, want_x = IKH @ P @ IKH.T + G @ Rm @ G.T, G @ y
+        K.kalman_apply(P, H, y, Rm, Sinv, Pn, x)
+        assert _bits(Pn) == _bits(want_P) and _bits(x) == _bits(want_x)
