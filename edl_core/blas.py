@@ -1,5 +1,5 @@
-"""numpy's own BLAS, called from compiled kernels: a dot product and a matrix-vector
-product with numpy's bits on any machine.
+"""numpy's own BLAS and LAPACK, called from compiled kernels: dot, matrix-vector and
+matrix products and the solve of a small system, with numpy's bits on any machine.
 
 numpy hands `a @ b` of two float64 vectors to OpenBLAS's ddot and `A @ x` of a C-ordered
 matrix to its dgemv; OpenBLAS picks its kernels by the CPU, and their summation order (fused
@@ -18,6 +18,15 @@ names), with the arguments numpy passes:
   every dimension above 1, into C (its matmul:
   `cblas_dgemm(RowMajor, NoTrans, NoTrans or Trans, m, p, n, 1.0, A, n, B, ldb, 0.0, C, p)`;
   numpy takes A @ A.T with syrk instead, so B must not be A when transposed);
+- `vecmat(x, A, y)`: numpy's `x @ A` of a vector and a C-ordered (n, p) matrix, p > 1, into
+  y (its matmul: `cblas_dgemv(RowMajor, Trans, p, n, 1.0, A, p, x, 1, 0.0, y, 1)`);
+- `gesv(A, B)`: numpy.linalg's solve of A X = B (B of one or more columns, C-ordered)
+  into B, A overwritten: its `_umath_linalg` gufuncs copy both into Fortran order and call
+  LAPACK's dgesv; returns dgesv's info (numpy raises LinAlgError("Singular matrix") when
+  it is not 0, and its solve and inv are `gesv` of b and of the identity);
+- `pow(x, y)`: Python's `x ** y` of two floats, which is the C library's pow (glibc's is
+  not x * x for y = 2 in about 1 case in 1000; LLVM would make a pow it recognises of 2.0
+  into x * x, so this one is registered under a name of its own);
 - `outer(a, b, C)`: numpy's `a[:, None] @ b[None, :]` and a column times a 1x1 matrix
   (a core dimension of 1: no BLAS, its plain loop, `0.0 + a[i] * b[j]`).
 
@@ -31,6 +40,7 @@ imported, before any kernel that calls them is compiled or loaded. With compilat
 from __future__ import annotations
 
 import ctypes
+import ctypes.util
 from pathlib import Path
 
 import numpy as np
@@ -40,6 +50,8 @@ from edl_core.jit import JIT_ENABLED, njit
 _DDOT = "scipy_cblas_ddot64_"
 _DGEMV = "scipy_cblas_dgemv64_"
 _DGEMM = "scipy_cblas_dgemm64_"
+_DGESV = "scipy_dgesv_64_"  # LAPACK (Fortran calling convention: every argument a pointer)
+_POW = "edl_libm_pow"  # the C library's pow, under a name LLVM does not simplify
 _ROW_MAJOR, _COL_MAJOR, _NO_TRANS, _TRANS = 101, 102, 111, 112  # CBLAS_ORDER, _TRANSPOSE
 
 
@@ -66,8 +78,11 @@ if JIT_ENABLED:
     from numba.extending import intrinsic as _intrinsic
 
     _lib = ctypes.CDLL(str(openblas_path()))
-    for _name in (_DDOT, _DGEMV, _DGEMM):
+    for _name in (_DDOT, _DGEMV, _DGEMM, _DGESV):
         _llvm.add_symbol(_name, ctypes.cast(getattr(_lib, _name), ctypes.c_void_p).value)
+    _llvm.add_symbol(
+        _POW, ctypes.cast(ctypes.CDLL(ctypes.util.find_library("m")).pow, ctypes.c_void_p).value
+    )
 
     _P = _t.CPointer(_t.float64)
     _ddot = _t.ExternalFunction(_DDOT, _t.float64(_t.int64, _P, _t.int64, _P, _t.int64))
@@ -86,10 +101,14 @@ if JIT_ENABLED:
         ),
     )  # fmt: skip
 
+    _pow = _t.ExternalFunction(_POW, _t.float64(_t.float64, _t.float64))
+    _PI = _t.CPointer(_t.int64)
+    _dgesv = _t.ExternalFunction(_DGESV, _t.void(_PI, _PI, _P, _PI, _PI, _P, _PI, _PI))
+
     @_intrinsic
     def _ptr(typingctx, arr):
-        """The data pointer of a float64 array."""
-        sig = _P(arr)
+        """The data pointer of a contiguous array."""
+        sig = _t.CPointer(arr.dtype)(arr)
 
         def codegen(context, builder, signature, args):
             return context.make_array(signature.args[0])(context, builder, args[0]).data
@@ -109,6 +128,41 @@ if JIT_ENABLED:
             y[0] = 0.0 + _ddot(n, _ptr(A), 1, _ptr(x), 1)
             return
         _dgemv(_COL_MAJOR, _TRANS, n, m, 1.0, _ptr(A), n, _ptr(x), 1, 0.0, _ptr(y), 1)
+
+    @njit
+    def pow(x: float, y: float) -> float:  # noqa: A001 - Python's x ** y, by name
+        """Python's x ** y of two floats (the C library's pow)."""
+        return _pow(x, y)
+
+    @njit
+    def vecmat(x: np.ndarray, A: np.ndarray, y: np.ndarray) -> None:
+        """numpy's x @ A of an n-vector and a C-ordered float64 (n, p) matrix, into y."""
+        n, p = A.shape
+        _dgemv(_ROW_MAJOR, _TRANS, n, p, 1.0, _ptr(A), p, _ptr(x), 1, 0.0, _ptr(y), 1)
+
+    @njit
+    def gesv(A: np.ndarray, B: np.ndarray) -> int:
+        """numpy.linalg's solve of A X = B into B (C-ordered, (n,) or (n, k)); A is
+        overwritten. Returns LAPACK's info (0: solved)."""
+        n = A.shape[0]
+        k = 1 if B.ndim == 1 else B.shape[1]
+        a = np.empty(n * n)  # Fortran order, as numpy's linearize copies
+        b = np.empty(n * k)
+        for i in range(n):
+            for j in range(n):
+                a[j * n + i] = A.flat[i * n + j]
+            for j in range(k):
+                b[j * n + i] = B.flat[i * k + j]
+        iv = np.empty(n + 5, dtype=np.int64)  # ipiv, then n, nrhs, lda, ldb, info
+        iv[n], iv[n + 1], iv[n + 2], iv[n + 3], iv[n + 4] = n, k, n, n, 0
+        _dgesv(
+            _ptr(iv[n:]), _ptr(iv[n + 1 :]), _ptr(a), _ptr(iv[n + 2 :]), _ptr(iv),
+            _ptr(b), _ptr(iv[n + 3 :]), _ptr(iv[n + 4 :]),
+        )  # fmt: skip
+        for i in range(n):
+            for j in range(k):
+                B.flat[i * k + j] = b[j * n + i]
+        return iv[n + 4]
 
     @njit
     def gemm(A: np.ndarray, B: np.ndarray, C: np.ndarray, b_transposed: bool) -> None:
@@ -132,6 +186,24 @@ else:
     def gemm(A: np.ndarray, B: np.ndarray, C: np.ndarray, b_transposed: bool) -> None:
         """numpy's A @ B (B.T if b_transposed) into C (compilation off: numpy itself)."""
         C[:] = A @ (B.T if b_transposed else B)
+
+    def pow(x: float, y: float) -> float:  # noqa: A001 - Python's x ** y, by name
+        """Python's x ** y (compilation off: itself)."""
+        return x**y
+
+    def vecmat(x: np.ndarray, A: np.ndarray, y: np.ndarray) -> None:
+        """numpy's x @ A into y (compilation off: numpy itself)."""
+        y[:] = x @ A
+
+    def gesv(A: np.ndarray, B: np.ndarray) -> int:
+        """numpy.linalg's solve into B (compilation off: numpy's own solve; 1 where it
+        raises LinAlgError)."""
+        try:
+            X = np.linalg.solve(A, B)
+        except np.linalg.LinAlgError:
+            return 1
+        B[...] = X
+        return 0
 
 
 @njit

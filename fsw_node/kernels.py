@@ -201,15 +201,22 @@ def kalman_apply(
     H: np.ndarray,
     y: np.ndarray,
     Rm: np.ndarray,
-    Sinv: np.ndarray,
+    S: np.ndarray,
     Pn: np.ndarray,
     x: np.ndarray,
-) -> None:
-    """Navigator._apply's products with numpy's bits (the same calls numpy's matmul makes,
-    edl_core.blas): K = (P @ H.T) @ Sinv, x = K @ y, IKH = I - K @ H and
-    Pn = (IKH @ P) @ IKH.T + (K @ Rm) @ K.T, for H of shape (1, n) or (k, n) with
-    1 < k < n. A core dimension of 1 (the altitude's single row) is numpy's plain loop."""
+) -> int:
+    """Navigator._apply's products with numpy's bits (the same calls numpy's matmul and
+    inv make, edl_core.blas): Sinv = inv(S), K = (P @ H.T) @ Sinv, x = K @ y,
+    IKH = I - K @ H and Pn = (IKH @ P) @ IKH.T + (K @ Rm) @ K.T, for H of shape (1, n)
+    or (k, n) with 1 < k < n. A core dimension of 1 (the altitude's single row) is numpy's
+    plain loop. Returns LAPACK's info of the inverse (not 0: S singular, nothing done)."""
     n, k = P.shape[0], H.shape[0]
+    Sinv = np.zeros((k, k))
+    for i in range(k):
+        Sinv[i, i] = 1.0
+    info = blas.gesv(S.copy(), Sinv)
+    if info != 0:
+        return info
     K = np.empty((n, k))
     KH = np.empty((n, n))
     KRKt = np.empty((n, n))
@@ -243,6 +250,143 @@ def kalman_apply(
     for i in range(n):
         for j in range(n):
             Pn[i, j] = Pn[i, j] + KRKt[i, j]
+    return 0
+
+
+@njit
+def _dcm(q: np.ndarray) -> np.ndarray:
+    """edl_core.rotation.dcm_from_quat (body -> reference), the same float operations."""
+    x, y, z, w = q[0], q[1], q[2], q[3]
+    R = np.empty((3, 3))
+    R[0, 0], R[0, 1], R[0, 2] = (
+        1.0 - 2.0 * (y * y + z * z),
+        2.0 * (x * y - z * w),
+        2.0 * (x * z + y * w),
+    )
+    R[1, 0], R[1, 1], R[1, 2] = (
+        2.0 * (x * y + z * w),
+        1.0 - 2.0 * (x * x + z * z),
+        2.0 * (y * z - x * w),
+    )
+    R[2, 0], R[2, 1], R[2, 2] = (
+        2.0 * (x * z - y * w),
+        2.0 * (y * z + x * w),
+        1.0 - 2.0 * (x * x + y * y),
+    )
+    return R
+
+
+@njit
+def _cross(a0: float, a1: float, a2: float, b: np.ndarray, out: np.ndarray) -> None:
+    """edl_core.rotation.cross(a, b) into out, the same float operations."""
+    b0, b1, b2 = b[0], b[1], b[2]
+    out[0], out[1], out[2] = a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+
+
+@njit
+def _gate_figure(P: np.ndarray, H: np.ndarray, y: np.ndarray, Rm: np.ndarray, S: np.ndarray):
+    """S = H @ P @ H.T + Rm and the gate's y @ solve(S, y), as Navigator._gated forms them
+    with numpy; (d2, LAPACK's info of the solve)."""
+    n, k = P.shape[0], H.shape[0]
+    if k == 1:
+        hp = np.empty(n)
+        blas.vecmat(H[0], P, hp)  # (1, n) @ (n, n): vector times matrix
+        S[0, 0] = blas.dot(n, hp, H[0]) + Rm[0, 0]  # (1, n) @ (n, 1): a dot product
+    else:
+        HP = np.empty((k, n))
+        blas.gemm(H, P, HP, False)
+        blas.gemm(HP, H, S, True)
+        for i in range(k):
+            for j in range(k):
+                S[i, j] = S[i, j] + Rm[i, j]
+    sol = y.copy()
+    info = blas.gesv(S.copy(), sol)
+    return blas.dot(k, y, sol), info
+
+
+@njit
+def altitude_measurement(
+    q: np.ndarray,
+    r: np.ndarray,
+    lever: np.ndarray,
+    altitude: float,
+    sigma: float,
+    ground_radius: float,
+    P: np.ndarray,
+    H: np.ndarray,
+    y: np.ndarray,
+    Rm: np.ndarray,
+    S: np.ndarray,
+):
+    """Navigator.update_radar's altitude measurement (H, y, Rm into the (1, 9), (1,) and
+    (1, 1) arrays given) and _gated's S and d2, numpy's bits: h_imu = altitude - u @ (R @
+    lever), y = h_imu - (|r| - R_ground), H = [u^T, 0, 0], Rm = sigma^2. Returns (d2,
+    LAPACK's info of the gate's solve)."""
+    R = _dcm(q)
+    rn = math.sqrt(blas.dot(3, r, r))
+    u = np.empty(3)
+    for i in range(3):
+        u[i] = r[i] / rn
+    Rl = np.empty(3)
+    blas.gemv(R, lever, Rl)
+    h_imu = altitude - blas.dot(3, u, Rl)
+    for j in range(H.shape[1]):
+        H[0, j] = u[j] if j < 3 else 0.0
+    y[0] = h_imu - (rn - ground_radius)
+    Rm[0, 0] = sigma * sigma
+    return _gate_figure(P, H, y, Rm, S)
+
+
+@njit
+def velocity_measurement(
+    q: np.ndarray,
+    r: np.ndarray,
+    v: np.ndarray,
+    w_body: np.ndarray,
+    lever: np.ndarray,
+    omega: float,
+    C_body_ant: np.ndarray,
+    velocity: np.ndarray,
+    sigma: float,
+    att_vel_sigma: float,
+    P: np.ndarray,
+    H: np.ndarray,
+    y: np.ndarray,
+    Rm: np.ndarray,
+    S: np.ndarray,
+):
+    """Navigator.update_radar's velocity measurement (H (3, 9), y (3,), Rm (3, 3)) and
+    _gated's S and d2, numpy's bits: v_b = C_body_ant @ v_ant - w x lever, v_rel = v - W x
+    r, y = R @ v_b - v_rel, H = [-[W x], I, [v_rel x]], Rm = I (sigma^2 + (att_vel_sigma
+    |v_rel|)^2). Returns (d2, LAPACK's info of the gate's solve)."""
+    R = _dcm(q)
+    vb, c = np.empty(3), np.empty(3)
+    blas.gemv(C_body_ant, velocity, vb)
+    _cross(w_body[0], w_body[1], w_body[2], lever, c)
+    for i in range(3):
+        vb[i] = vb[i] - c[i]
+    vr = np.empty(3)
+    _cross(0.0, 0.0, omega, r, c)  # the spin (0, 0, omega) x r
+    for i in range(3):
+        vr[i] = v[i] - c[i]
+    var = sigma * sigma + blas.pow(att_vel_sigma * math.sqrt(blas.dot(3, vr, vr)), 2.0)
+    sp = (0.0, 0.0, omega)
+    # skew(v) = [[0, -v2, v1], [v2, 0, -v0], [-v1, v0, 0]] of the spin (negated) and of v_rel
+    for blk, vec, sign in ((0, sp, -1.0), (6, (vr[0], vr[1], vr[2]), 1.0)):
+        v0, v1, v2 = vec
+        sk = ((0.0, -v2, v1), (v2, 0.0, -v0), (-v1, v0, 0.0))
+        for i in range(3):
+            for j in range(3):
+                H[i, blk + j] = -sk[i][j] if sign < 0.0 else sk[i][j]
+    for i in range(3):
+        for j in range(3):
+            H[i, 3 + j] = 1.0 if i == j else 0.0
+            Rm[i, j] = (1.0 if i == j else 0.0) * var
+    Rvb = np.empty(3)
+    blas.gemv(R, vb, Rvb)
+    for i in range(3):
+        y[i] = Rvb[i] - vr[i]
+    return _gate_figure(P, H, y, Rm, S)
 
 
 @njit
@@ -301,6 +445,18 @@ def warm_up() -> None:
     for k in (1, 3):
         H, e = np.ones((k, 9)), np.eye(k)
         kalman_apply(P, H, np.zeros(k), e, e, np.empty((9, 9)), np.empty(9))
+    H1, H3, y1, y3, e1, e3 = (
+        np.zeros((1, 9)),
+        np.zeros((3, 9)),
+        z3[:1].copy(),
+        z3.copy(),
+        np.eye(1),
+        np.eye(3),
+    )
+    altitude_measurement(q, r, z3, 1.0, 1.0, 0.5, P, H1, y1, e1.copy(), e1.copy())
+    velocity_measurement(
+        q, r, v, z3, z3, 0.0, np.eye(3), z3, 1.0, 0.0, P, H3, y3, e3.copy(), e3.copy()
+    )
     gravity_into(1.0, 0.0, 0.0, 1.0, 1.0, 0.0, np.zeros(3))
     from fsw_node import entry_kernel
 

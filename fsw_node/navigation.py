@@ -49,16 +49,18 @@ import numpy as np
 
 from edl_core import linalg
 from edl_core.contract import RadarOut
-from edl_core.rotation import cross, dcm_from_quat, norm, normalized, rotated_by, skew
+from edl_core.rotation import cross, norm, normalized, rotated_by
 
 from .config import NavParams, Uplink
 from .kernels import (
+    altitude_measurement,
     cycle_outputs,
     gravity_into,
     imu_interval,
     kalman_apply,
     state_outputs,
     strapdown_step,
+    velocity_measurement,
 )
 from .nav_state import NavState
 
@@ -107,6 +109,7 @@ class Navigator:
         self.spin = np.array([0.0, 0.0, p.omega])
         self.lever = p.radar_position - p.imu_position  # [m] IMU -> antenna, body
         self._C = np.ascontiguousarray(p.C_body_imu, dtype=float)  # IMU -> body
+        self._C_ant = np.ascontiguousarray(p.C_body_ant, dtype=float)  # antenna -> body
         self.rejections = {"altitude": 0, "velocity": 0}
         self.t_radar: float | None = None  # last accepted radar update
         # radar qualification (update_radar): the consecutive valid altitudes seen before the
@@ -193,17 +196,28 @@ class Navigator:
         # K = P @ H.T @ inv(S); x = K @ y; IKH = I - K @ H; P = IKH @ P @ IKH.T + K @ Rm @
         # K.T: one compiled call with numpy's bits (fsw_node.kernels.kalman_apply)
         Pn, x = np.empty((9, 9)), np.empty(9)
-        kalman_apply(_f64(self.P), _f64(H), _f64(y), _f64(Rm), _f64(linalg.inv(S)), Pn, x)
+        if kalman_apply(_f64(self.P), _f64(H), _f64(y), _f64(Rm), _f64(S), Pn, x):
+            raise np.linalg.LinAlgError("Singular matrix")  # numpy's inv's own error
         self.P = Pn
         self.r = self.r + x[0:3]
         self.v = self.v + x[3:6]
         self.q = rotated_by(x[6:9], self.q)
 
     def _gated(
-        self, kind: str, H: np.ndarray, y: np.ndarray, Rm: np.ndarray, out: RadarUpdate
+        self,
+        kind: str,
+        H: np.ndarray,
+        y: np.ndarray,
+        Rm: np.ndarray,
+        out: RadarUpdate,
+        S: np.ndarray | None = None,
+        d2: float | None = None,
     ) -> bool:
-        S = H @ self.P @ H.T + Rm
-        d2 = float(y @ linalg.solve(S, y))
+        """Gate and apply one measurement. `S`, `d2`: H P H^T + Rm and y S^-1 y, formed
+        already (the compiled measurement kernels); formed here with numpy otherwise."""
+        if S is None:
+            S = H @ self.P @ H.T + Rm
+            d2 = float(y @ linalg.solve(S, y))
         if d2 > self.p.gate_sigma**2 * len(y):
             self.rejections[kind] += 1
             # Reopen only while acquiring (never radar-aided: the IMU-only error may exceed
@@ -278,16 +292,13 @@ class Navigator:
 
     def update_radar(self, radar: RadarOut) -> RadarUpdate:
         """Altitude then velocity updates from a checked radar output (validity flags
-        already cleared for implausible values by the caller)."""
+        already cleared for implausible values by the caller). Each measurement's H, y,
+        Rm and gate figures come from one compiled call (fsw_node.kernels, numpy's bits:
+        tests/unit/test_blas.py holds them to the numpy forms they replaced)."""
         p, out = self.p, RadarUpdate()
-        R = dcm_from_quat(self.q)
-        rn = norm(self.r)
-        u = self.r / rn
-        qualified, why = (
-            self._qualify(radar, u)
-            if radar.altitude_valid and not self.radar_qualified
-            else (True, "")
-        )
+        qualified, why = True, ""
+        if radar.altitude_valid and not self.radar_qualified:
+            qualified, why = self._qualify(radar, self.r / norm(self.r))
         if not qualified:  # not yet used; rejected if its rate says it is not the ground
             out.altitude_rejected, out.detail = bool(why), out.detail + why
         elif radar.altitude_valid:
@@ -296,31 +307,34 @@ class Navigator:
                 if math.isfinite(radar.altitude_sigma)
                 else p.altitude_sigma_floor
             )
-            h_imu = radar.altitude - float(u @ (R @ self.lever))
-            H = np.zeros((1, 9))
-            H[0, 0:3] = u
-            y = np.array([h_imu - (rn - p.ground_radius)])
-            ok = self._gated("altitude", H, y, np.array([[s * s]]), out)
+            H, y, Rm, S = np.empty((1, 9)), np.empty(1), np.empty((1, 1)), np.empty((1, 1))
+            d2, info = altitude_measurement(
+                self.q, self.r, self.lever, float(radar.altitude), float(s),
+                p.ground_radius, _f64(self.P), H, y, Rm, S,
+            )  # fmt: skip
+            if info:
+                raise np.linalg.LinAlgError("Singular matrix")  # numpy's solve's own error
+            ok = self._gated("altitude", H, y, Rm, out, S, d2)
             out.altitude_accepted, out.altitude_rejected = ok, not ok
         if self._requalify and self.radar_qualified:
             self._requalify = False
         if radar.velocity_valid and self._requalify:
             out.detail += "velocity not used: the radar has not qualified since the restart; "
         elif radar.velocity_valid:
-            R = dcm_from_quat(self.q)
-            v_b = p.C_body_ant @ np.asarray(radar.velocity, float) - cross(self.w_body, self.lever)
-            v_rel = self.v - cross(self.spin, self.r)
             s = (
                 max(radar.velocity_sigma, p.velocity_sigma_floor)
                 if math.isfinite(radar.velocity_sigma)
                 else p.velocity_sigma_floor
             )
-            var = s * s + (p.att_vel_sigma * (norm(v_rel))) ** 2
-            H = np.zeros((3, 9))
-            H[:, 0:3] = -skew(self.spin)
-            H[:, 3:6] = _I3
-            H[:, 6:9] = skew(v_rel)
-            ok = self._gated("velocity", H, R @ v_b - v_rel, _I3 * var, out)
+            H, y, Rm, S = np.empty((3, 9)), np.empty(3), np.empty((3, 3)), np.empty((3, 3))
+            d2, info = velocity_measurement(
+                self.q, self.r, self.v, _f64(self.w_body), self.lever, p.omega,
+                self._C_ant, _f64(radar.velocity), float(s), p.att_vel_sigma, _f64(self.P),
+                H, y, Rm, S,
+            )  # fmt: skip
+            if info:
+                raise np.linalg.LinAlgError("Singular matrix")  # numpy's solve's own error
+            ok = self._gated("velocity", H, y, Rm, out, S, d2)
             out.velocity_accepted, out.velocity_rejected = ok, not ok
         if out.altitude_accepted or out.velocity_accepted:
             self.t_radar = self.t

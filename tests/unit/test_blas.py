@@ -1,7 +1,8 @@
 """edl_core.blas gives numpy's bits on this machine, whatever its OpenBLAS kernels sum in
 (no premise: it calls the same library with numpy's arguments), and the navigation's
 kernels built on it give the bits of the numpy code they replaced (Navigator.propagate's
-C @ dth, C @ dv and divisions; altitude(), altitude_above_datum() and |v_rel()|)."""
+C @ dth, C @ dv and divisions; altitude(), altitude_above_datum() and |v_rel()|; the
+radar update's measurements, gate figures and covariance update)."""
 
 from __future__ import annotations
 
@@ -176,10 +177,95 @@ def test_kalman_apply_is_the_filters_numpy_update(k):
         H = rng.standard_normal((k, 9)) * 10.0 ** rng.uniform(-2, 3, (k, 9))
         y = rng.standard_normal(k) * 10.0
         Rm = np.eye(k) * rng.uniform(0.01, 100.0)
-        Sinv = np.linalg.inv(H @ P @ H.T + Rm)
+        S = H @ P @ H.T + Rm
+        Sinv = np.linalg.inv(S)
         # Navigator._apply before the kernel
         G = P @ H.T @ Sinv
         IKH = np.eye(9) - G @ H
         want_P, want_x = IKH @ P @ IKH.T + G @ Rm @ G.T, G @ y
-        K.kalman_apply(P, H, y, Rm, Sinv, Pn, x)
+        assert K.kalman_apply(P, H, y, Rm, S, Pn, x) == 0
         assert _bits(Pn) == _bits(want_P) and _bits(x) == _bits(want_x)
+
+
+def test_vecmat_and_gesv_are_numpys():
+    from edl_core import linalg
+
+    rng = np.random.default_rng(30)
+    y = np.empty(9)
+    for n in (1, 3, 9):
+        for _ in range(1000):
+            A = _vectors(rng, 1, (n, n))[0] + np.eye(n)
+            b = _vectors(rng, 1, (n,))[0]
+            x = b.copy()
+            assert blas.gesv(A.copy(), x) == 0 and _bits(x) == _bits(linalg.solve(A, b))
+            X = np.eye(n)
+            assert blas.gesv(A.copy(), X) == 0 and _bits(X) == _bits(linalg.inv(A))
+            if n == 9:
+                blas.vecmat(b, A, y)
+                assert _bits(y) == _bits(b @ A)
+    singular = np.array([[1.0, 2.0], [2.0, 4.0]])
+    with pytest.raises(np.linalg.LinAlgError):
+        np.linalg.solve(singular, np.ones(2))
+    assert blas.gesv(singular.copy(), np.ones(2)) != 0  # numpy raises where info is not 0
+
+
+def test_pow_is_pythons_power_not_a_product():
+    rng = np.random.default_rng(31)
+    xs = (rng.standard_normal(100000) * 10.0 ** rng.uniform(-10, 10, 100000)).tolist()
+    assert all(_bits(blas.pow(x, 2.0)) == _bits(x**2) for x in xs)
+    if blas.JIT_ENABLED:  # the C library's pow is not x * x here (the reason for pow)
+        assert any(x * x != x**2 for x in xs)
+
+
+def _old_update_forms(nav, q, r, v, w, P, alt, s_alt, vel, s_vel):
+    """Navigator.update_radar's numpy forms before the compiled measurement kernels: the
+    altitude's and the velocity's (H, y, Rm, S, d2)."""
+    from edl_core import linalg
+    from edl_core.rotation import dcm_from_quat, skew
+
+    p = nav.p
+    R = dcm_from_quat(q)
+    rn = norm(r)
+    u = r / rn
+    h_imu = alt - float(u @ (R @ nav.lever))
+    H = np.zeros((1, 9))
+    H[0, 0:3] = u
+    y = np.array([h_imu - (rn - p.ground_radius)])
+    Rm = np.array([[s_alt * s_alt]])
+    S = H @ P @ H.T + Rm
+    a = (H, y, Rm, S, float(y @ linalg.solve(S, y)))
+    spin = np.array([0.0, 0.0, p.omega])
+    v_b = p.C_body_ant @ vel - cross(w, nav.lever)
+    v_rel = v - cross(spin, r)
+    var = s_vel * s_vel + (p.att_vel_sigma * (norm(v_rel))) ** 2
+    H = np.zeros((3, 9))
+    H[:, 0:3] = -skew(spin)
+    H[:, 3:6] = np.eye(3)
+    H[:, 6:9] = skew(v_rel)
+    y, Rm = R @ v_b - v_rel, np.eye(3) * var
+    S = H @ P @ H.T + Rm
+    return a, (H, y, Rm, S, float(y @ linalg.solve(S, y)))
+
+
+def test_the_radar_measurement_kernels_are_the_filters_numpy_forms(nav):
+    rng = np.random.default_rng(32)
+    p = nav.p
+    C_ant = np.ascontiguousarray(p.C_body_ant)
+    for _ in range(1500):
+        r, v, q, P = _random_state(rng, nav)
+        w = rng.standard_normal(3) * 0.3
+        alt, vel = rng.uniform(0.0, 5e3), rng.standard_normal(3) * rng.uniform(1.0, 200.0)
+        s_alt, s_vel = rng.uniform(0.1, 30.0), rng.uniform(0.05, 3.0)
+        want_a, want_v = _old_update_forms(nav, q, r, v, w, P, alt, s_alt, vel, s_vel)
+        got_a = [np.empty((1, 9)), np.empty(1), np.empty((1, 1)), np.empty((1, 1))]
+        d2, info = K.altitude_measurement(q, r, nav.lever, alt, s_alt, p.ground_radius, P, *got_a)
+        assert info == 0
+        for x, y in zip(got_a + [d2], want_a, strict=True):
+            assert _bits(x) == _bits(y)
+        got_v = [np.empty((3, 9)), np.empty(3), np.empty((3, 3)), np.empty((3, 3))]
+        d2, info = K.velocity_measurement(
+            q, r, v, w, nav.lever, p.omega, C_ant, vel, s_vel, p.att_vel_sigma, P, *got_v
+        )
+        assert info == 0
+        for x, y in zip(got_v + [d2], want_v, strict=True):
+            assert _bits(x) == _bits(y)
