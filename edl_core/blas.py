@@ -18,6 +18,9 @@ names), with the arguments numpy passes:
   every dimension above 1, into C (its matmul:
   `cblas_dgemm(RowMajor, NoTrans, NoTrans or Trans, m, p, n, 1.0, A, n, B, ldb, 0.0, C, p)`;
   numpy takes A @ A.T with syrk instead, so B must not be A when transposed);
+- `gemm_tn(A, B, C)`: numpy's `A.T @ B` of C-ordered (k, m) and (k, p) matrices, every
+  dimension above 1 (A.T is Fortran-ordered to numpy's matmul:
+  `cblas_dgemm(RowMajor, Trans, NoTrans, m, p, k, 1.0, A, m, B, p, 0.0, C, p)`);
 - `vecmat(x, A, y)`: numpy's `x @ A` of a vector and a C-ordered (n, p) matrix, p > 1, into
   y (its matmul: `cblas_dgemv(RowMajor, Trans, p, n, 1.0, A, p, x, 1, 0.0, y, 1)`);
 - `gesv(A, B)`: numpy.linalg's solve of A X = B (B of one or more columns, C-ordered)
@@ -165,6 +168,14 @@ if JIT_ENABLED:
         return iv[n + 4]
 
     @njit
+    def gemm_tn(A: np.ndarray, B: np.ndarray, C: np.ndarray) -> None:
+        """numpy's A.T @ B of C-ordered float64 (k, m) and (k, p) matrices, every dimension
+        above 1 and B not A, into C (its matmul reads A.T as Fortran-ordered: Trans)."""
+        k, m = A.shape
+        p = B.shape[1]
+        _dgemm(_ROW_MAJOR, _TRANS, _NO_TRANS, m, p, k, 1.0, _ptr(A), m, _ptr(B), p, 0.0, _ptr(C), p)
+
+    @njit
     def gemm(A: np.ndarray, B: np.ndarray, C: np.ndarray, b_transposed: bool) -> None:
         """numpy's A @ B (B.T if b_transposed) of C-ordered float64 matrices, into C."""
         m, n = A.shape
@@ -190,6 +201,10 @@ else:
     def pow(x: float, y: float) -> float:  # noqa: A001 - Python's x ** y, by name
         """Python's x ** y (compilation off: itself)."""
         return x**y
+
+    def gemm_tn(A: np.ndarray, B: np.ndarray, C: np.ndarray) -> None:
+        """numpy's A.T @ B into C (compilation off: numpy itself)."""
+        C[:] = A.T @ B
 
     def vecmat(x: np.ndarray, A: np.ndarray, y: np.ndarray) -> None:
         """numpy's x @ A into y (compilation off: numpy itself)."""

@@ -11,6 +11,11 @@ valid beams spanning three dimensions v is the weighted least-squares solution, 
 sigma is the largest per-axis 1-sigma of the solution covariance (D^T W D)^-1.
 
 When the sigmas are zero (noise off) the weights are equal and the sigmas reported zero.
+
+`solve` computes both in one compiled call (`solution_kernel`: the same operations as
+`solve_numpy`, numpy's products through its own BLAS and LAPACK, edl_core.blas, so the same
+bits; tests/unit/test_radar_solution.py holds the two equal). A radar of 8 beams or more
+(numpy sums 8 or more weights pairwise) takes `solve_numpy` itself.
 """
 
 from __future__ import annotations
@@ -20,8 +25,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from edl_core import linalg
+from edl_core import blas, linalg
 from edl_core.contract import RadarBeamOut
+from edl_core.jit import njit
 
 from .geometry import altitude_and_slope
 
@@ -82,9 +88,160 @@ def _smallest_singular_value(D: np.ndarray) -> float:
     return v
 
 
+@njit
+def _alt_slope(rng: float, cn: float, ground_radius: float):
+    """geometry.altitude_and_slope, the same operations (max(0.0, x) as Python's)."""
+    sin2 = 1.0 - cn * cn
+    if not sin2 > 0.0:
+        sin2 = 0.0
+    disc = ground_radius * ground_radius - rng * rng * sin2
+    if disc <= 0.0:
+        if disc < 0.0:
+            return math.nan, math.nan
+        return rng * cn + math.sqrt(disc) - ground_radius, math.nan
+    root = math.sqrt(disc)
+    return rng * cn + root - ground_radius, cn - rng * sin2 / root
+
+
+@njit
+def _weights_into(sig: np.ndarray, w: np.ndarray) -> bool:
+    """_weights into w: inverse variances if every sigma is > 0, else ones."""
+    n = sig.shape[0]
+    for i in range(n):
+        if not sig[i] > 0.0:
+            for j in range(n):
+                w[j] = 1.0
+            return False
+    for i in range(n):
+        w[i] = 1.0 / (sig[i] * sig[i])
+    return True
+
+
+@njit
+def solution_kernel(
+    valid: np.ndarray,
+    rng: np.ndarray,
+    rsig: np.ndarray,
+    cos_nadir: np.ndarray,
+    ground_radius: float,
+    D: np.ndarray,
+    dop: np.ndarray,
+    dsig: np.ndarray,
+    velocity: bool,
+    out: np.ndarray,
+    v: np.ndarray,
+) -> int:
+    """solve_numpy's arithmetic: the altitude from the valid beams below the horizon into
+    out[0:3] (altitude, sigma, 1.0 if any), and when `velocity` (three or more valid
+    beams spanning three dimensions: D their directions, dop and dsig their Dopplers and
+    sigmas) the least-squares velocity into v and its sigma into out[3]. Returns LAPACK's
+    info (not 0: numpy's LinAlgError)."""
+    n = valid.shape[0]
+    hs, sh = np.empty(n), np.empty(n)
+    m = 0
+    for i in range(n):
+        if not valid[i] or cos_nadir[i] <= 0.0:
+            continue
+        h, slope = _alt_slope(rng[i], cos_nadir[i], ground_radius)
+        if math.isfinite(h) and math.isfinite(slope):
+            hs[m], sh[m] = h, abs(slope) * rsig[i]
+            m += 1
+    out[2] = 0.0
+    if m:
+        w = np.empty(m)
+        weighted = _weights_into(sh[:m], w)
+        sw = 0.0
+        for i in range(m):  # numpy's sum of fewer than 8: left to right
+            sw += w[i]
+        out[0] = blas.dot(m, w, hs[:m].copy()) / sw
+        out[1] = 1.0 / math.sqrt(sw) if weighted else 0.0
+        out[2] = 1.0
+    if not velocity:
+        return 0
+    k = D.shape[0]
+    w = np.empty(k)
+    weighted = _weights_into(dsig, w)
+    WD, wy = np.empty((k, 3)), np.empty(k)
+    for i in range(k):
+        wy[i] = w[i] * dop[i]
+        for j in range(3):
+            WD[i, j] = w[i] * D[i, j]
+    N = np.empty((3, 3))
+    blas.gemm_tn(D, WD, N)  # D.T @ (w[:, None] * D)
+    blas.vecmat(wy, D, v)  # D.T @ (w * y)
+    info = blas.gesv(N.copy(), v)
+    if info != 0:
+        return info
+    if weighted:
+        Ni = np.zeros((3, 3))
+        for i in range(3):
+            Ni[i, i] = 1.0
+        info = blas.gesv(N, Ni)
+        if info != 0:
+            return info
+        mx = Ni[0, 0]
+        for x in (Ni[1, 1], Ni[2, 2]):  # _max: a NaN anywhere wins
+            if x > mx or x != x:
+                mx = x
+        out[3] = math.sqrt(mx)
+    else:
+        out[3] = 0.0
+    return 0
+
+
 def solve(beams: list[RadarBeamOut], cos_nadir: np.ndarray, ground_radius: float) -> Solution:
     """Altitude and velocity from the valid beams; `cos_nadir[i]` is the cosine of beam i's
-    angle from the local downward vertical when it measured."""
+    angle from the local downward vertical when it measured (solve_numpy's figures, in one
+    compiled call)."""
+    if len(beams) >= 8:
+        return solve_numpy(beams, cos_nadir, ground_radius)
+    s = Solution()
+    good = [i for i, b in enumerate(beams) if b.valid]
+    if not good:
+        s.problems.append("no beam has a valid return")
+        return s
+    vel = len(good) >= 3
+    D = np.array([beams[i].direction for i in good]) if vel else _NO_D
+    if vel and _smallest_singular_value(D) < MIN_GEOMETRY_SINGULAR_VALUE:
+        vel = False
+        spans = False
+    else:
+        spans = True
+    out, v = np.zeros(4), np.full(3, math.nan)
+    info = solution_kernel(
+        np.array([b.valid for b in beams], dtype=np.bool_),
+        np.array([b.range for b in beams], dtype=float),
+        np.array([b.range_sigma for b in beams], dtype=float),
+        np.ascontiguousarray(cos_nadir, dtype=float),
+        float(ground_radius),
+        D,
+        np.array([beams[i].doppler_velocity for i in good], dtype=float),
+        np.array([beams[i].doppler_sigma for i in good], dtype=float),
+        vel,
+        out,
+        v,
+    )
+    if info:
+        raise np.linalg.LinAlgError("Singular matrix")  # numpy's own error
+    if out[2]:
+        s.altitude, s.altitude_sigma, s.altitude_valid = float(out[0]), float(out[1]), True
+    else:
+        s.problems.append("no valid beam points below the horizon")
+    if len(good) < 3:
+        s.problems.append(f"velocity needs 3 valid beams, {len(good)} valid")
+    elif not spans:
+        s.problems.append("valid beams do not span three dimensions")
+    else:
+        s.velocity, s.velocity_sigma, s.velocity_valid = v, float(out[3]), True
+    return s
+
+
+_NO_D = np.zeros((0, 3))
+
+
+def solve_numpy(beams: list[RadarBeamOut], cos_nadir: np.ndarray, ground_radius: float) -> Solution:
+    """solve's figures with numpy (the form the kernel reproduces, and the one of radars of
+    8 or more beams)."""
     s = Solution()
     good = [i for i, b in enumerate(beams) if b.valid]
     if not good:

@@ -1,6 +1,7 @@
-"""radar_node.solution.solve against the all-numpy form it replaced, to the last bit on any
-machine (both make the same BLAS and LAPACK calls; the new form only does its sums,
-maxima and weights on floats): random beam sets with 0..4 valid beams, beams above the
+"""radar_node.solution.solve (its compiled kernel) and solve_numpy against the all-numpy
+form they replaced, to the last bit on any machine (all make the same BLAS and LAPACK
+calls; the kernel through edl_core.blas, the newer forms do their sums, maxima and
+weights on floats): random beam sets with 0..4 valid beams, beams above the
 horizon, zero sigmas (noise off), a NaN sigma, and beams that do not span three
 dimensions. Against the closed form of the weighted mean and of a least-squares solve,
 within round-off, as an independent check."""
@@ -13,7 +14,7 @@ import numpy as np
 
 from edl_core.contract import RadarBeamOut
 from radar_node.geometry import altitude_from_range, altitude_range_slope
-from radar_node.solution import MIN_GEOMETRY_SINGULAR_VALUE, Solution, solve
+from radar_node.solution import MIN_GEOMETRY_SINGULAR_VALUE, Solution, solve, solve_numpy
 
 R_G = 3.39e6  # [m]
 
@@ -94,14 +95,15 @@ def test_solve_equals_the_numpy_form_to_the_last_bit():
     seen = {"alt": 0, "vel": 0, "no_span": 0, "noise_off": 0}
     for k in range(4000):
         beams, cos = _beams(rng, k % 5)
-        got, want = solve(beams, cos, R_G), numpy_form(beams, cos, R_G)
-        for f in ("altitude", "altitude_sigma", "velocity", "velocity_sigma"):
-            assert _bits(getattr(got, f)) == _bits(getattr(want, f)), (k, f)
-        assert (got.altitude_valid, got.velocity_valid) == (
-            want.altitude_valid,
-            want.velocity_valid,
-        )
-        assert got.problems == want.problems
+        want = numpy_form(beams, cos, R_G)
+        for got in (solve(beams, cos, R_G), solve_numpy(beams, cos, R_G)):
+            for f in ("altitude", "altitude_sigma", "velocity", "velocity_sigma"):
+                assert _bits(getattr(got, f)) == _bits(getattr(want, f)), (k, f)
+            assert (got.altitude_valid, got.velocity_valid) == (
+                want.altitude_valid,
+                want.velocity_valid,
+            )
+            assert got.problems == want.problems
         seen["alt"] += got.altitude_valid
         seen["vel"] += got.velocity_valid
         seen["no_span"] += "span" in " ".join(got.problems)
