@@ -3,8 +3,11 @@ state and the right-hand side's diagnostics at that state."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from edl_core import blas
 from edl_core.contract import BodyTruth, LineTruth, Truth
 from edl_core.frames import mci_to_fixed
 from edl_core.jit import dot3, fma, njit
@@ -79,6 +82,57 @@ def _enu_rows(
         enu[i, 10] = np.sqrt((r0 * r0 + r2 * r2) + r1 * r1) - ground_radius
 
 
+@njit(error_model="numpy")
+def _turn_and_rows(
+    c: float,
+    s: float,
+    A: np.ndarray,
+    y: np.ndarray,
+    b_off: np.ndarray,
+    rigid: np.ndarray,
+    diag_b: np.ndarray,
+    om: float,
+    origin: np.ndarray,
+    ground_radius: float,
+    rows: np.ndarray,
+    enu: np.ndarray,
+) -> None:
+    """truth_snapshot's frame turn and rows in one call: M = A @ rot_z (the rotation's
+    cosine and sine from numpy, as edl_core.frames.rot_z takes them; the product numpy's
+    dgemm, edl_core.blas), its quaternion as edl_core.rotation.quat_from_dcm forms it (the
+    same float operations, the norm numpy's dot product), then _enu_rows."""
+    C = np.empty((3, 3))
+    C[0, 0], C[0, 1], C[0, 2] = c, -s, 0.0
+    C[1, 0], C[1, 1], C[1, 2] = s, c, 0.0
+    C[2, 0], C[2, 1], C[2, 2] = 0.0, 0.0, 1.0
+    M = np.empty((3, 3))
+    blas.gemm(A, C, M, False)
+    r00, r01, r02 = M[0, 0], M[0, 1], M[0, 2]
+    r10, r11, r12 = M[1, 0], M[1, 1], M[1, 2]
+    r20, r21, r22 = M[2, 0], M[2, 1], M[2, 2]
+    q = np.empty(4)
+    tr = (r00 + r11) + r22
+    if tr > 0:
+        w = 2.0 * math.sqrt(tr + 1.0)
+        q[0], q[1], q[2], q[3] = (r21 - r12) / w, (r02 - r20) / w, (r10 - r01) / w, 0.25 * w
+    elif r00 > r11 and r00 > r22:
+        w = 2.0 * math.sqrt(1.0 + r00 - r11 - r22)
+        q[0], q[1], q[2], q[3] = 0.25 * w, (r01 + r10) / w, (r02 + r20) / w, (r21 - r12) / w
+    elif r11 > r22:
+        w = 2.0 * math.sqrt(1.0 + r11 - r00 - r22)
+        q[0], q[1], q[2], q[3] = (r01 + r10) / w, 0.25 * w, (r12 + r21) / w, (r02 - r20) / w
+    else:
+        w = 2.0 * math.sqrt(1.0 + r22 - r00 - r11)
+        q[0], q[1], q[2], q[3] = (r02 + r20) / w, (r12 + r21) / w, 0.25 * w, (r10 - r01) / w
+    if q[3] < 0:
+        for i in range(4):
+            q[i] = -q[i]
+    n = math.sqrt(blas.dot(4, q, q))
+    for i in range(4):
+        q[i] = q[i] / n
+    _enu_rows(y, b_off, rigid, diag_b, M, q, om, origin, ground_radius, rows, enu)
+
+
 def truth_snapshot(
     train: Train,
     y: np.ndarray,
@@ -94,17 +148,24 @@ def truth_snapshot(
     diagnostics at that state (aero angles, tensions; diag_l[:, 2] the peak tensions of
     the cycle that ended)."""
     pl = env.planet
-    C = mci_to_fixed(pl, t)
     A = env.enu_axes
-    M = A @ C  # MCI -> ENU components at t
-    q_n2e = quat_from_dcm(M)
     nb = len(train.bodies)
     rows = np.empty((nb, 13))
     enu = np.empty((nb, 11))  # P_enu, V_enu, Q_enu, agl
-    _enu_rows(
-        y, model.b_off, model.b_rigid, diag_b, M, q_n2e, pl.rotation_rate, env.origin_enu,
-        env.ground_radius, rows, enu,
-    )  # fmt: skip
+    if type(A) is np.ndarray and A.dtype == np.float64 and A.flags.c_contiguous:
+        # as M = A @ mci_to_fixed(pl, t) (MCI -> ENU components at t), its quat_from_dcm
+        # and _enu_rows: one call
+        ang = -pl.rotation_rate * t
+        _turn_and_rows(
+            float(np.cos(ang)), float(np.sin(ang)), A, y, model.b_off, model.b_rigid, diag_b,
+            pl.rotation_rate, env.origin_enu, env.ground_radius, rows, enu,
+        )  # fmt: skip
+    else:
+        M = A @ mci_to_fixed(pl, t)
+        _enu_rows(
+            y, model.b_off, model.b_rigid, diag_b, M, quat_from_dcm(M), pl.rotation_rate,
+            env.origin_enu, env.ground_radius, rows, enu,
+        )  # fmt: skip
     R, V, Q, W = rows[:, 0:3], rows[:, 3:6], rows[:, 6:10], rows[:, 10:13]
     P_enu, V_enu, Q_enu, agl = enu[:, 0:3], enu[:, 3:6], enu[:, 6:10], enu[:, 10]
     # The contract's dataclasses filled field by field in their order, without the

@@ -269,3 +269,41 @@ def test_the_radar_measurement_kernels_are_the_filters_numpy_forms(nav):
         assert info == 0
         for x, y in zip(got_v + [d2], want_v, strict=True):
             assert _bits(x) == _bits(y)
+
+
+def test_the_snapshots_frame_turn_is_its_numpy_form():
+    """sim_node.outputs._turn_and_rows against M = A @ mci_to_fixed(planet, t), its
+    quat_from_dcm and _enu_rows, as truth_snapshot formed them before it."""
+    from edl_core.frames import mci_to_fixed
+    from edl_core.rotation import quat_from_dcm
+    from sim_node import outputs as O
+
+    sim = cores.make_sim(load_scenario("nominal"), 0)
+    env, model = sim.env, sim.model
+    A0 = np.ascontiguousarray(env.enu_axes)
+    rng = np.random.default_rng(33)
+    nb = len(sim.train.bodies)
+    for k in range(400):
+        # the site's axes, then random rotations (every branch of Shepperd's method)
+        if k:
+            Qm, _ = np.linalg.qr(rng.standard_normal((3, 3)))
+            A = np.ascontiguousarray(Qm * np.sign(np.linalg.det(Qm)))
+        else:
+            A = A0
+        t = float(rng.uniform(0.0, 1e5))
+        y = sim.y * (1.0 + 1e-3 * rng.standard_normal(sim.y.shape))
+        diag = rng.standard_normal(sim.diag_b.shape)
+        got = [np.empty((nb, 13)), np.empty((nb, 11))]
+        om = env.planet.rotation_rate
+        ang = -om * t
+        O._turn_and_rows(
+            float(np.cos(ang)), float(np.sin(ang)), A, y, model.b_off, model.b_rigid, diag,
+            om, env.origin_enu, env.ground_radius, *got,
+        )  # fmt: skip
+        want = [np.empty((nb, 13)), np.empty((nb, 11))]
+        M = A @ mci_to_fixed(env.planet, t)
+        O._enu_rows(
+            y, model.b_off, model.b_rigid, diag, M, quat_from_dcm(M), om, env.origin_enu,
+            env.ground_radius, *want,
+        )  # fmt: skip
+        assert _bits(got[0]) == _bits(want[0]) and _bits(got[1]) == _bits(want[1]), k
