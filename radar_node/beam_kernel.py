@@ -6,6 +6,10 @@ same arithmetic in the same order, so the ranges are the same to the last bit
 multiply-adds, left to right; edl_core.jit.fma), norms as edl_core.rotation.norm,
 everything else elementwise.
 
+`antenna_pose` is scene.Scene.pose's arithmetic (and each beam's ENU direction and the
+closing speed it sees on the ground) in one call, numpy's products through its own BLAS
+(edl_core.blas), the rotation matrix as edl_core.rotation.dcm_from_quat forms it.
+
 Frames as scene.py: ENU at the landing site, unit beam directions in ENU.
 """
 
@@ -15,6 +19,7 @@ import math
 
 import numpy as np
 
+from edl_core import blas
 from edl_core.jit import dot3, njit
 
 from .geometry import _PARALLEL_COS
@@ -113,3 +118,74 @@ def beam_ranges(
                 r, tgt = s, k
         rng[i] = r
         target[i] = tgt
+
+
+@njit
+def antenna_pose(
+    q: np.ndarray,
+    pos: np.ndarray,
+    vel: np.ndarray,
+    w: np.ndarray,
+    cg: np.ndarray,
+    mount_position: np.ndarray,
+    spin: np.ndarray,
+    centre: np.ndarray,
+    mount_dcm: np.ndarray,
+    beams: np.ndarray,
+    p: np.ndarray,
+    v: np.ndarray,
+    A: np.ndarray,
+    up: np.ndarray,
+    D: np.ndarray,
+    dop: np.ndarray,
+) -> float:
+    """The antenna pose of the carrier (attitude q body -> ENU, CG position and velocity,
+    inertial body rate w, CG station cg) into p, v, A and up, as Scene.pose: R = dcm(q),
+    rho = mount_position - cg, p = pos + R @ rho, v = vel + R @ ((w - R.T @ spin) x rho),
+    A = R @ mount_dcm, up = (p - centre) / |p - centre|; each beam's ENU direction
+    D[i] = A @ beams[i] and D[i] @ v into dop[i]. Returns |w|."""
+    x, y, z, s = q[0], q[1], q[2], q[3]
+    R = np.empty((3, 3))
+    R[0, 0], R[0, 1], R[0, 2] = (
+        1.0 - 2.0 * (y * y + z * z),
+        2.0 * (x * y - z * s),
+        2.0 * (x * z + y * s),
+    )
+    R[1, 0], R[1, 1], R[1, 2] = (
+        2.0 * (x * y + z * s),
+        1.0 - 2.0 * (x * x + z * z),
+        2.0 * (y * z - x * s),
+    )
+    R[2, 0], R[2, 1], R[2, 2] = (
+        2.0 * (x * z - y * s),
+        2.0 * (y * z + x * s),
+        1.0 - 2.0 * (x * x + y * y),
+    )
+    rho, t = np.empty(3), np.empty(3)
+    for i in range(3):
+        rho[i] = mount_position[i] - cg[i]
+    blas.gemv(R, rho, t)
+    for i in range(3):
+        p[i] = pos[i] + t[i]
+    blas.vecmat(spin, R, t)  # R.T @ spin
+    a0, a1, a2 = w[0] - t[0], w[1] - t[1], w[2] - t[2]  # the rate relative to the ground
+    b0, b1, b2 = rho[0], rho[1], rho[2]
+    c = np.empty(3)
+    c[0], c[1], c[2] = a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+    blas.gemv(R, c, t)
+    for i in range(3):
+        v[i] = vel[i] + t[i]
+    blas.gemm(R, mount_dcm, A, False)
+    r = np.empty(3)
+    for i in range(3):
+        r[i] = p[i] - centre[i]
+    nr = math.sqrt(blas.dot(3, r, r))
+    for i in range(3):
+        up[i] = r[i] / nr
+    d = np.empty(3)
+    for i in range(beams.shape[0]):
+        blas.gemv(A, beams[i], d)
+        for j in range(3):
+            D[i, j] = d[j]
+        dop[i] = blas.dot(3, d, v)
+    return math.sqrt(blas.dot(3, w, w))

@@ -20,7 +20,7 @@ import numpy as np
 from edl_core.contract import BodyTruth
 from edl_core.rotation import cross, dcm_from_quat, norm
 
-from .beam_kernel import beam_ranges
+from .beam_kernel import antenna_pose, beam_ranges
 from .parameters import RadarParams
 
 # Numerical tolerance (not physical): |q| of a unit quaternion from the truth.
@@ -30,8 +30,10 @@ QUAT_NORM_TOL = 1e-6
 def bad_body(b: BodyTruth) -> str:
     """Why a body's truth state is unusable, or "" if it is fine."""
     arrs = (b.position_enu, b.velocity_enu, b.orientation_enu, b.angular_velocity, b.cg_station)
+    p, v, q, w, c = arrs
     if all(type(a) is np.ndarray and a.dtype == np.float64 and a.ndim == 1 for a in arrs):
-        finite = all(math.isfinite(x) for a in arrs for x in a.tolist())
+        xs = p.tolist() + v.tolist() + q.tolist() + w.tolist() + c.tolist()
+        finite = all(map(math.isfinite, xs))
     else:
         finite = bool(np.all(np.isfinite(np.concatenate(arrs))))
     if not finite:
@@ -49,6 +51,8 @@ class Pose:
     A: np.ndarray  # antenna -> ENU rotation
     rate: float  # [rad/s] norm of the carrier's inertial body rate
     up: np.ndarray  # local vertical at the antenna, ENU
+    D: np.ndarray | None = None  # [n, 3] the beams' directions, ENU (A @ each boresight)
+    closing: np.ndarray | None = None  # [m/s] D[i] @ v: each beam's closing speed on ground
 
 
 @dataclass
@@ -67,12 +71,48 @@ class Scene:
         self.spin_enu = np.asarray(spin_enu, float)  # [rad/s] Mars spin, site ENU
         self._cos_half = np.array([math.cos(h) for h in params.beam_half_width])
         self._cos_max_inc = math.cos(params.max_incidence)
+        # the compiled pose (beam_kernel.antenna_pose) takes C-ordered float64 arrays
+        arrays = (params.mount_position, params.mount_dcm, params.beams, self.spin_enu)
+        self._compiled = all(
+            type(a) is np.ndarray and a.dtype == np.float64 and a.flags.c_contiguous for a in arrays
+        )
+
+    def _pose_compiled(self, carrier: BodyTruth) -> Pose | None:
+        """pose() in one compiled call, or None for a carrier of other array types."""
+        arrs = (
+            carrier.orientation_enu, carrier.position_enu, carrier.velocity_enu,
+            carrier.angular_velocity, carrier.cg_station,
+        )  # fmt: skip
+        for a in arrs:
+            if not (type(a) is np.ndarray and a.dtype == np.float64 and a.flags.c_contiguous):
+                return None
+        if arrs[0].shape != (4,) or any(a.shape != (3,) for a in arrs[1:]):
+            return None
+        p = self.p
+        n = p.beams.shape[0]
+        pa, va, up, A = np.empty(3), np.empty(3), np.empty(3), np.empty((3, 3))
+        D, closing = np.empty((n, 3)), np.empty(n)
+        rate = antenna_pose(
+            *arrs, p.mount_position, self.spin_enu, self.centre_enu, p.mount_dcm, p.beams,
+            pa, va, A, up, D, closing,
+        )  # fmt: skip
+        return Pose(pa, va, A, rate, up, D, closing)
 
     def _rel_rate(self, b: BodyTruth, R: np.ndarray) -> np.ndarray:
         """Body rate relative to the ground [rad/s], body axes."""
         return np.asarray(b.angular_velocity, float) - R.T @ self.spin_enu
 
     def pose(self, carrier: BodyTruth) -> Pose:
+        """The antenna's pose on the carrier (compiled, with each beam's direction and
+        closing speed on the ground; pose_numpy's figures)."""
+        if self._compiled:
+            got = self._pose_compiled(carrier)
+            if got is not None:
+                return got
+        return self.pose_numpy(carrier)
+
+    def pose_numpy(self, carrier: BodyTruth) -> Pose:
+        """pose() with numpy (the form the kernel reproduces)."""
         R = dcm_from_quat(carrier.orientation_enu)  # body -> ENU
         rho = self.p.mount_position - np.asarray(carrier.cg_station)  # antenna rel. CG, body
         p_ant = np.asarray(carrier.position_enu, float) + R @ rho
@@ -99,11 +139,15 @@ class Scene:
         C, N, rad = np.empty((k, 3)), np.empty((k, 3)), np.empty(k)
         for j, b in enumerate(others):
             C[j] = b.position_enu
-            N[j] = dcm_from_quat(b.orientation_enu)[:, 0]
+            x, y, z, w = np.asarray(b.orientation_enu, float).tolist()
+            # dcm_from_quat(q)[:, 0], the same float operations
+            N[j] = (1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y + z * w), 2.0 * (x * z - y * w))
             rad[j] = radii[b.name]
-        D = np.empty((n, 3))
-        for i, d_ant in enumerate(self.p.beams):
-            D[i] = pose.A @ d_ant  # beam by beam, as numpy's matrix-vector product
+        D = pose.D
+        if D is None:
+            D = np.empty((n, 3))
+            for i, d_ant in enumerate(self.p.beams):
+                D[i] = pose.A @ d_ant  # beam by beam, as numpy's matrix-vector product
         rng, tgt, cos_nadir = np.empty(n), np.empty(n, dtype=np.int64), np.empty(n)
         beam_ranges(
             pose.p, pose.up, D, self._cos_half, self.centre_enu, self.ground_radius,
@@ -116,8 +160,9 @@ class Scene:
                 out.append(Hit(math.inf, "none", math.nan, cn))
                 continue
             d = D[i]
-            if j < 0:
-                out.append(Hit(r, "ground", float(np.dot(d, pose.v)), cn))  # v_t = 0
+            if j < 0:  # v_t = 0: np.dot(d, pose.v)
+                dop = float(np.dot(d, pose.v)) if pose.closing is None else pose.closing[i]
+                out.append(Hit(r, "ground", float(dop), cn))
             else:
                 v_t = self.point_velocity(others[j], pose.p + r * d)
                 out.append(Hit(r, others[j].name, float(np.dot(d, pose.v - v_t)), cn))

@@ -307,3 +307,44 @@ def test_the_snapshots_frame_turn_is_its_numpy_form():
             env.ground_radius, *want,
         )  # fmt: skip
         assert _bits(got[0]) == _bits(want[0]) and _bits(got[1]) == _bits(want[1]), k
+
+
+def test_the_radars_compiled_pose_is_its_numpy_form():
+    """radar_node.scene.Scene.pose (beam_kernel.antenna_pose) against pose_numpy, and the
+    beams' directions and ground closing speeds against the products hits() formed."""
+    from edl_core.contract import BodyTruth
+
+    radar = cores.make_radar(load_scenario("nominal"), 0)
+    scene = radar.scene
+    assert scene._compiled
+    rng = np.random.default_rng(34)
+    for _ in range(2000):
+        q = rng.standard_normal(4)
+        z3 = np.zeros(3)
+        b = BodyTruth(
+            name="backshell_lander",
+            dof=6,
+            parts=("backshell", "lander"),
+            cg_station=rng.standard_normal(3),
+            position=z3,
+            velocity=z3,
+            orientation=np.array([0.0, 0.0, 0.0, 1.0]),
+            angular_velocity=rng.standard_normal(3) * rng.uniform(1e-4, 3.0),
+            position_enu=rng.standard_normal(3) * rng.uniform(1.0, 1e4),
+            velocity_enu=rng.standard_normal(3) * rng.uniform(0.1, 300.0),
+            orientation_enu=q / np.linalg.norm(q),
+            altitude_agl=0.0,
+            mass=1.0,
+            total_aoa=0.0,
+            mach=0.0,
+            dynamic_pressure=0.0,
+            aero_force=z3,
+        )
+        got, want = scene.pose(b), scene.pose_numpy(b)
+        assert got.D is not None
+        for f in ("p", "v", "A", "rate", "up"):
+            assert _bits(getattr(got, f)) == _bits(getattr(want, f)), f
+        for i, d_ant in enumerate(scene.p.beams):
+            d = want.A @ d_ant
+            assert _bits(got.D[i]) == _bits(d)
+            assert _bits(got.closing[i]) == _bits(float(np.dot(d, want.v)))
