@@ -18,6 +18,8 @@ import numpy as np
 from edl_core.contract import DiscreteSample, Event, ImuSample, RadarOut
 from edl_core.rotation import norm
 
+from .kernels import imu_figures
+
 Fault = tuple[str, str]  # (what, reason): reported as fault_<what>
 
 # Longest IMU interval accepted in one sample, in cycles (a unit that buffered through
@@ -92,8 +94,14 @@ def check_imu_force(
         why = f"IMU flagged cycle {imu.cycle} invalid; dead-reckoning"
         return None, [("imu_invalid", why)], nan
     dv, da = imu.delta_v, imu.delta_angle
-    plain = _vec3(dv) and _vec3(da)  # the common case: float64 3-vectors, checked as floats
-    if plain:
+    # the common case: contiguous float64 3-vectors and float times, checked (and |dv| / dt,
+    # |da| / dt formed) in one compiled call
+    plain = _vec3(dv) and _vec3(da) and dv.flags.c_contiguous and da.flags.c_contiguous
+    fw = None
+    if plain and type(imu.dt) is float and type(imu.t) is float:
+        fw = np.empty(2)
+        ok = imu_figures(dv, da, imu.dt, imu.t, fw)
+    elif plain:
         ok = _finite3(dv.tolist()) and _finite3(da.tolist()) and _finite(imu.dt, imu.t)
     elif np.shape(dv) != (3,) or np.shape(da) != (3,):
         why = f"IMU cycle {imu.cycle}: increments are not 3-vectors; rejected"
@@ -133,9 +141,12 @@ def check_imu_force(
     if not 0.0 < imu.dt <= MAX_IMU_INTERVAL_CYCLES * cycle:
         why = f"IMU interval {imu.dt} s out of range; rejected"
         return None, faults + [("imu_dt", why)], nan
-    if not plain:
-        dv, da = np.asarray(dv, float), np.asarray(da, float)
-    f, w = math.sqrt(float(dv @ dv)) / imu.dt, math.sqrt(float(da @ da)) / imu.dt
+    if fw is not None:
+        f, w = fw.tolist()
+    else:
+        if not plain:
+            dv, da = np.asarray(dv, float), np.asarray(da, float)
+        f, w = math.sqrt(float(dv @ dv)) / imu.dt, math.sqrt(float(da @ da)) / imu.dt
     if f > max_f or w > max_w:
         return (
             None,

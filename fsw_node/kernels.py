@@ -135,6 +135,19 @@ def strapdown_step(
             P[i, j] = acc + Q[i, j]
 
 
+@njit(error_model="numpy")  # dt = 0 divides as numpy does: inf or NaN, no raise
+def imu_figures(dv: np.ndarray, da: np.ndarray, dt: float, t: float, out: np.ndarray) -> bool:
+    """The IMU check's float64 path (fsw_node.faults.check_imu_force): whether every
+    element of dv, da, dt and t is finite, and the sensed specific force and rate
+    |dv| / dt, |da| / dt [m/s^2, rad/s] into out[0:2] (numpy's dv @ dv, da @ da)."""
+    ok = math.isfinite(dt) and math.isfinite(t)
+    for i in range(3):
+        ok = ok and math.isfinite(dv[i]) and math.isfinite(da[i])
+    out[0] = math.sqrt(blas.dot(3, dv, dv)) / dt
+    out[1] = math.sqrt(blas.dot(3, da, da)) / dt
+    return ok
+
+
 @njit
 def imu_interval(
     C: np.ndarray,
@@ -442,6 +455,7 @@ def warm_up() -> None:
         z3.copy(), z3.copy(),
     )  # fmt: skip
     cycle_outputs(q, r, v, P, 0.0, 1.0, 1.0, np.zeros(12))
+    imu_figures(z3, z3, 1.0, 0.0, np.zeros(2))
     for k in (1, 3):
         H, e = np.ones((k, 9)), np.eye(k)
         kalman_apply(P, H, np.zeros(k), e, e, np.empty((9, 9)), np.empty(9))
