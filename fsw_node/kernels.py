@@ -445,31 +445,35 @@ def warm_up() -> None:
     """Compile (or load from the cache) every kernel now (these and the entry control's),
     on throwaway arrays, so that a node's first frame does not pay for it (a restarted
     fsw_node flies at once). The values are dimensionless placeholders: only their types
-    matter to the compiler."""
-    q, r, v = np.array([0.0, 0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0]), np.zeros(3)
-    P, Q, w, z3 = np.eye(9), np.zeros((9, 9)), np.zeros((9, 9)), np.zeros(3)
+    matter to the compiler (each call gets a state of its own, so none divides by zero)."""
+
+    def state():
+        q, r, v = np.array([0.0, 0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0]), np.zeros(3)
+        return q, r, v, np.eye(9)
+
+    Q, w, z3 = np.zeros((9, 9)), np.zeros((9, 9)), np.zeros(3)
+    q, r, v, P = state()
     strapdown_step(q, r, v, z3.copy(), z3.copy(), z3.copy(), 1.0, 1.0, 1.0, 0.0, P, Q, w)
+    q, r, v, P = state()
     state_outputs(q, r, v, P, 0.0, np.zeros(9))
+    q, r, v, P = state()
     imu_interval(
         np.eye(3), z3.copy(), z3.copy(), 1.0, q, r, v, z3.copy(), 1.0, 1.0, 0.0, P, Q, w,
         z3.copy(), z3.copy(),
     )  # fmt: skip
+    q, r, v, P = state()
     cycle_outputs(q, r, v, P, 0.0, 1.0, 1.0, np.zeros(12))
     imu_figures(z3, z3, 1.0, 0.0, np.zeros(2))
     for k in (1, 3):
         H, e = np.ones((k, 9)), np.eye(k)
-        kalman_apply(P, H, np.zeros(k), e, e, np.empty((9, 9)), np.empty(9))
-    H1, H3, y1, y3, e1, e3 = (
-        np.zeros((1, 9)),
-        np.zeros((3, 9)),
-        z3[:1].copy(),
-        z3.copy(),
-        np.eye(1),
-        np.eye(3),
-    )
-    altitude_measurement(q, r, z3, 1.0, 1.0, 0.5, P, H1, y1, e1.copy(), e1.copy())
+        kalman_apply(np.eye(9), H, np.zeros(k), e, e, np.empty((9, 9)), np.empty(9))
+    q, r, v, P = state()
+    H, e = np.zeros((1, 9)), np.eye(1)
+    altitude_measurement(q, r, z3, 1.0, 1.0, 0.5, P, H, np.zeros(1), e.copy(), e.copy())
+    q, r, v, P = state()
+    H, e = np.zeros((3, 9)), np.eye(3)
     velocity_measurement(
-        q, r, v, z3, z3, 0.0, np.eye(3), z3, 1.0, 0.0, P, H3, y3, e3.copy(), e3.copy()
+        q, r, v, z3, z3, 0.0, np.eye(3), z3, 1.0, 0.0, P, H, np.zeros(3), e.copy(), e.copy()
     )
     gravity_into(1.0, 0.0, 0.0, 1.0, 1.0, 0.0, np.zeros(3))
     from fsw_node import entry_kernel

@@ -348,3 +348,10 @@ def test_the_radars_compiled_pose_is_its_numpy_form():
             d = want.A @ d_ant
             assert _bits(got.D[i]) == _bits(d)
             assert _bits(got.closing[i]) == _bits(float(np.dot(d, want.v)))
+
+
+def test_the_flight_softwares_kernels_warm_up():
+    """fsw_node's start compiles (or loads) every kernel on placeholder values
+    (kernels.warm_up): none of them may raise on those (a division by zero in it once
+    stopped fsw_node at its start)."""
+    K.warm_up()
