@@ -65,8 +65,18 @@ CLOCK = "rosgraph_msgs/msg/Clock"
 
 
 def stamp_ns(epoch: float, t: float) -> int:
-    """ROS time [ns] of sim time t [s] after the epoch [s]."""
-    return int(round(epoch * 1e9)) + int(round(t * 1e9))
+    """ROS time [ns] of sim time t [s] after the epoch [s]: int(round(epoch * 1e9)) +
+    int(round(t * 1e9)), the epoch's part kept per epoch (a run stamps a dozen messages a
+    cycle against one epoch)."""
+    e = _EPOCH_NS.get(epoch)
+    if e is None:
+        if len(_EPOCH_NS) > 64:  # a bound for a long-lived process of many runs
+            _EPOCH_NS.clear()
+        e = _EPOCH_NS[epoch] = int(round(epoch * 1e9))
+    return e + int(round(t * 1e9))
+
+
+_EPOCH_NS: dict[float, int] = {}
 
 
 def codec_of(type_name: str) -> Codec:
