@@ -43,7 +43,6 @@ imported, before any kernel that calls them is compiled or loaded. With compilat
 from __future__ import annotations
 
 import ctypes
-import ctypes.util
 from pathlib import Path
 
 import numpy as np
@@ -75,6 +74,17 @@ def openblas_path() -> Path:
     return found[0]
 
 
+def _libm_pow():
+    """The pow this interpreter's float ** calls: the C library's, as the process has it
+    (the interpreter's own symbols first; the C math library by name otherwise)."""
+    try:
+        return ctypes.CDLL(None).pow
+    except AttributeError:
+        from ctypes.util import find_library
+
+        return ctypes.CDLL(find_library("m")).pow
+
+
 if JIT_ENABLED:
     import llvmlite.binding as _llvm
     from numba import types as _t
@@ -83,9 +93,7 @@ if JIT_ENABLED:
     _lib = ctypes.CDLL(str(openblas_path()))
     for _name in (_DDOT, _DGEMV, _DGEMM, _DGESV):
         _llvm.add_symbol(_name, ctypes.cast(getattr(_lib, _name), ctypes.c_void_p).value)
-    _llvm.add_symbol(
-        _POW, ctypes.cast(ctypes.CDLL(ctypes.util.find_library("m")).pow, ctypes.c_void_p).value
-    )
+    _llvm.add_symbol(_POW, ctypes.cast(_libm_pow(), ctypes.c_void_p).value)
 
     _P = _t.CPointer(_t.float64)
     _ddot = _t.ExternalFunction(_DDOT, _t.float64(_t.int64, _P, _t.int64, _P, _t.int64))

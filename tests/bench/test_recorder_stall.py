@@ -179,9 +179,12 @@ def _stop_near_the_end(out: Path, at_ns: int, seconds: float) -> dict:
 
 
 # Cycles before the end at which the recorder is stopped: fewer than the launcher's
-# recorder_lag (400: the sim would hold within the run instead), with room for the
-# watcher's latency on a loaded machine (300 cycles are 0.6-1 s of a lock-step here).
-_END_CYCLES = 300
+# recorder_lag (400: the sim would hold within the run instead) by more than the recorder
+# may already lag when it is stopped, with room for the watcher's latency on a loaded
+# machine (200 cycles are 0.3-0.7 s of a lock-step here). At 300 a clean clone's run had
+# the sim hold once within the run (the recorder, starved on two busy cores, more than 100
+# cycles behind at the stop; the bag was whole).
+_END_CYCLES = 200
 
 
 def test_a_recorder_stopped_in_the_last_cycles_holds_the_end_of_the_run(drop_inprocess, tmp_path):
