@@ -27,6 +27,8 @@ import os
 from fractions import Fraction
 from pathlib import Path
 
+import numpy as np
+
 _ROOT = Path(__file__).resolve().parent.parent
 _PACKAGES = ("sim_node", "fsw_node", "radar_node", "edl_core")
 _DISABLED = os.environ.get("EDL_NO_JIT", "") not in ("", "0")
@@ -91,3 +93,27 @@ def dot3(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float) -> fl
     """numpy's dot product of two 3-vectors as OpenBLAS forms it: fused multiply-adds, left
     to right (the premise tests/unit/_fma_premise.py checks)."""
     return fma(a2, b2, fma(a1, b1, a0 * b0))
+
+
+@njit
+def dcm_of(q):
+    """edl_core.rotation.dcm_from_quat(q) (body -> reference, q = (x, y, z, w)) for compiled
+    kernels: the same float operations in the same order, so the same bits."""
+    x, y, z, w = q[0], q[1], q[2], q[3]
+    R = np.empty((3, 3))
+    R[0, 0], R[0, 1], R[0, 2] = (
+        1.0 - 2.0 * (y * y + z * z),
+        2.0 * (x * y - z * w),
+        2.0 * (x * z + y * w),
+    )
+    R[1, 0], R[1, 1], R[1, 2] = (
+        2.0 * (x * y + z * w),
+        1.0 - 2.0 * (x * x + z * z),
+        2.0 * (y * z - x * w),
+    )
+    R[2, 0], R[2, 1], R[2, 2] = (
+        2.0 * (x * z - y * w),
+        2.0 * (y * z + x * w),
+        1.0 - 2.0 * (x * x + y * y),
+    )
+    return R

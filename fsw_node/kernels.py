@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from edl_core import blas
-from edl_core.jit import njit
+from edl_core.jit import dcm_of, njit
 
 # Numerical threshold (not physical): below this rotation angle [rad] the series form of
 # the rotation-vector exponential is used (as edl_core.rotation.quat_from_rotvec).
@@ -267,29 +267,6 @@ def kalman_apply(
 
 
 @njit
-def _dcm(q: np.ndarray) -> np.ndarray:
-    """edl_core.rotation.dcm_from_quat (body -> reference), the same float operations."""
-    x, y, z, w = q[0], q[1], q[2], q[3]
-    R = np.empty((3, 3))
-    R[0, 0], R[0, 1], R[0, 2] = (
-        1.0 - 2.0 * (y * y + z * z),
-        2.0 * (x * y - z * w),
-        2.0 * (x * z + y * w),
-    )
-    R[1, 0], R[1, 1], R[1, 2] = (
-        2.0 * (x * y + z * w),
-        1.0 - 2.0 * (x * x + z * z),
-        2.0 * (y * z - x * w),
-    )
-    R[2, 0], R[2, 1], R[2, 2] = (
-        2.0 * (x * z - y * w),
-        2.0 * (y * z + x * w),
-        1.0 - 2.0 * (x * x + y * y),
-    )
-    return R
-
-
-@njit
 def _cross(a0: float, a1: float, a2: float, b: np.ndarray, out: np.ndarray) -> None:
     """edl_core.rotation.cross(a, b) into out, the same float operations."""
     b0, b1, b2 = b[0], b[1], b[2]
@@ -335,7 +312,7 @@ def altitude_measurement(
     (1, 1) arrays given) and _gated's S and d2, numpy's bits: h_imu = altitude - u @ (R @
     lever), y = h_imu - (|r| - R_ground), H = [u^T, 0, 0], Rm = sigma^2. Returns (d2,
     LAPACK's info of the gate's solve)."""
-    R = _dcm(q)
+    R = dcm_of(q)
     rn = math.sqrt(blas.dot(3, r, r))
     u = np.empty(3)
     for i in range(3):
@@ -372,7 +349,7 @@ def velocity_measurement(
     _gated's S and d2, numpy's bits: v_b = C_body_ant @ v_ant - w x lever, v_rel = v - W x
     r, y = R @ v_b - v_rel, H = [-[W x], I, [v_rel x]], Rm = I (sigma^2 + (att_vel_sigma
     |v_rel|)^2). Returns (d2, LAPACK's info of the gate's solve)."""
-    R = _dcm(q)
+    R = dcm_of(q)
     vb, c = np.empty(3), np.empty(3)
     blas.gemv(C_body_ant, velocity, vb)
     _cross(w_body[0], w_body[1], w_body[2], lever, c)

@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from edl_core import blas
-from edl_core.jit import dot3, njit
+from edl_core.jit import dcm_of, dot3, njit
 
 from .geometry import _PARALLEL_COS
 
@@ -144,23 +144,7 @@ def antenna_pose(
     rho = mount_position - cg, p = pos + R @ rho, v = vel + R @ ((w - R.T @ spin) x rho),
     A = R @ mount_dcm, up = (p - centre) / |p - centre|; each beam's ENU direction
     D[i] = A @ beams[i] and D[i] @ v into dop[i]. Returns |w|."""
-    x, y, z, s = q[0], q[1], q[2], q[3]
-    R = np.empty((3, 3))
-    R[0, 0], R[0, 1], R[0, 2] = (
-        1.0 - 2.0 * (y * y + z * z),
-        2.0 * (x * y - z * s),
-        2.0 * (x * z + y * s),
-    )
-    R[1, 0], R[1, 1], R[1, 2] = (
-        2.0 * (x * y + z * s),
-        1.0 - 2.0 * (x * x + z * z),
-        2.0 * (y * z - x * s),
-    )
-    R[2, 0], R[2, 1], R[2, 2] = (
-        2.0 * (x * z - y * s),
-        2.0 * (y * z + x * s),
-        1.0 - 2.0 * (x * x + y * y),
-    )
+    R = dcm_of(q)
     rho, t = np.empty(3), np.empty(3)
     for i in range(3):
         rho[i] = mount_position[i] - cg[i]

@@ -355,3 +355,12 @@ def test_the_flight_softwares_kernels_warm_up():
     (kernels.warm_up): none of them may raise on those (a division by zero in it once
     stopped fsw_node at its start)."""
     K.warm_up()
+
+
+def test_the_compiled_rotation_matrix_is_dcm_from_quat():
+    from edl_core.jit import dcm_of
+    from edl_core.rotation import dcm_from_quat
+
+    rng = np.random.default_rng(35)
+    for q in rng.standard_normal((5000, 4)) * 10.0 ** rng.uniform(-3, 1, (5000, 1)):
+        assert _bits(dcm_of(q)) == _bits(dcm_from_quat(q))
