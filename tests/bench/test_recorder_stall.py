@@ -120,9 +120,11 @@ at_ns, pid, seconds = int(sys.argv[1]), int(sys.argv[2]), float(sys.argv[3])
 rclpy.init()
 node = rclpy.create_node("end_wait_watch")
 seen = []
+# depth 1: each spin sees the newest clock, so a watcher slower than the lock-step (a spin
+# costs about a cycle of it) lags by a spin, not by the queue
 node.create_subscription(
     Clock, "/clock", lambda m: seen.append(m.clock.sec * 10**9 + m.clock.nanosec),
-    QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT),
+    QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT),
 )
 got = {"stopped_at_ns": None, "first_ns": None}
 end = time.monotonic() + 120.0
@@ -181,10 +183,12 @@ def _stop_near_the_end(out: Path, at_ns: int, seconds: float) -> dict:
 # Cycles before the end at which the recorder is stopped: fewer than the launcher's
 # recorder_lag (400: the sim would hold within the run instead) by more than the recorder
 # may already lag when it is stopped, with room for the watcher's latency on a loaded
-# machine (200 cycles are 0.3-0.7 s of a lock-step here). At 300 a clean clone's run had
-# the sim hold once within the run (the recorder, starved on two busy cores, more than 100
-# cycles behind at the stop; the bag was whole).
-_END_CYCLES = 200
+# machine (150 cycles are 0.2-0.5 s of a lock-step here; the watcher, reading the newest
+# clock, lags by milliseconds). Two clean clones' runs failed with the faster lock-step
+# of 2026-12-18: at 300 cycles the sim held once within the run (the recorder, starved on
+# two busy cores, more than 100 cycles behind at the stop; the bag was whole); at 200,
+# with the watcher reading a queue of 100 clocks, the stop came after the run's end.
+_END_CYCLES = 150
 
 
 def test_a_recorder_stopped_in_the_last_cycles_holds_the_end_of_the_run(drop_inprocess, tmp_path):
