@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from edl_core.jit import njit
 from edl_core.rotation import norm
 
 # Numerical tolerance (not a physical quantity): a ray parallel to a plane to this cosine.
@@ -105,9 +106,14 @@ def altitude_from_range(rng: float, cos_nadir: float, ground_radius: float) -> f
     return rng * cos_nadir + math.sqrt(disc) - ground_radius
 
 
+@njit
 def altitude_and_slope(rng: float, cos_nadir: float, ground_radius: float) -> tuple[float, float]:
-    """(altitude_from_range, altitude_range_slope) at once: the same expressions, one root."""
-    sin2 = max(0.0, 1.0 - cos_nadir * cos_nadir)
+    """(altitude_from_range, altitude_range_slope) at once: the same expressions, one root.
+    Compiled, for the radar solution's kernel as for Python callers (max(0.0, x) written
+    out as Python's max takes it: x if x > 0.0, else 0.0, a NaN included)."""
+    sin2 = 1.0 - cos_nadir * cos_nadir
+    if not sin2 > 0.0:
+        sin2 = 0.0
     disc = ground_radius * ground_radius - rng * rng * sin2
     if disc <= 0.0:
         if disc < 0.0:

@@ -89,21 +89,6 @@ def _smallest_singular_value(D: np.ndarray) -> float:
 
 
 @njit
-def _alt_slope(rng: float, cn: float, ground_radius: float):
-    """geometry.altitude_and_slope, the same operations (max(0.0, x) as Python's)."""
-    sin2 = 1.0 - cn * cn
-    if not sin2 > 0.0:
-        sin2 = 0.0
-    disc = ground_radius * ground_radius - rng * rng * sin2
-    if disc <= 0.0:
-        if disc < 0.0:
-            return math.nan, math.nan
-        return rng * cn + math.sqrt(disc) - ground_radius, math.nan
-    root = math.sqrt(disc)
-    return rng * cn + root - ground_radius, cn - rng * sin2 / root
-
-
-@njit
 def _weights_into(sig: np.ndarray, w: np.ndarray) -> bool:
     """_weights into w: inverse variances if every sigma is > 0, else ones."""
     n = sig.shape[0]
@@ -142,7 +127,7 @@ def solution_kernel(
     for i in range(n):
         if not valid[i] or cos_nadir[i] <= 0.0:
             continue
-        h, slope = _alt_slope(rng[i], cos_nadir[i], ground_radius)
+        h, slope = altitude_and_slope(rng[i], cos_nadir[i], ground_radius)
         if math.isfinite(h) and math.isfinite(slope):
             hs[m], sh[m] = h, abs(slope) * rsig[i]
             m += 1
