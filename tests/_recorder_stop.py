@@ -3,13 +3,17 @@ starves it."""
 
 from __future__ import annotations
 
+import json
 import os
 import signal
+import subprocess
+import sys
 import threading
 import time
 from pathlib import Path
 
 from edl_bench import shm
+from edl_bench.harness import bench_env
 
 
 def recorder_pid(out) -> int | None:
@@ -101,3 +105,99 @@ def stop_repeatedly(
 
     threading.Thread(target=run, daemon=True).start()
     return stopped
+
+
+# A participant on the bench's domain that watches /clock and, once it reaches the stamp
+# argv[1], prints one JSON line (the stamp it saw then and the first it saw) and exits.
+# Depth 1: each spin sees the newest clock, so a watcher slower than the lock-step (a spin
+# costs about a cycle of it) lags by a spin, not by a queue it falls behind on.
+_CLOCK_WATCH = r"""
+import json, sys, time
+import rclpy
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+
+at_ns = int(sys.argv[1])
+rclpy.init()
+node = rclpy.create_node("recorder_stop_watch")
+seen = []
+node.create_subscription(
+    Clock, "/clock", lambda m: seen.append(m.clock.sec * 10**9 + m.clock.nanosec),
+    QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT),
+)
+first = None
+end = time.monotonic() + 120.0
+while time.monotonic() < end:
+    rclpy.spin_once(node, timeout_sec=0.002)
+    if seen and first is None:
+        first = seen[0]
+    if seen and max(seen) >= at_ns:
+        print(json.dumps({"reached_ns": max(seen), "first_ns": first}), flush=True)
+        break
+"""
+
+
+def stop_at_clock(out: Path, at_ns: int, seconds: float, ports: dict | None = None) -> dict:
+    """In a thread: once the recorder writing to `out` runs, start a /clock watcher with its
+    DDS domain (read from /proc); when the sim's clock reaches `at_ns`, stop the recorder
+    for `seconds`, then let it go on. A trigger in sim time, not in bag bytes or wall time,
+    holds whatever the lock-step's speed: the bag's size trails the sim by however far the
+    recorder lags, and a clean clone's run once passed its 20 kB trigger so late that the
+    sim never had to hold for it.
+
+    Returns a dict filled as it goes: `stopped_pid`, `stopped_at_ns` (the newest clock the
+    watcher had seen), `first_ns` (the first it saw), the watcher's `watch_rc` and
+    `watch_err`, an `error` raised in the thread, and `thread` (to join). `ports`, if given,
+    gets the recorder's listening ports as it was stopped ("before") and as it goes on
+    ("after"), each with its file's inode (listening_ports)."""
+    got: dict = {}
+
+    def run() -> None:
+        deadline = time.monotonic() + 120.0
+        pid = None
+        while pid is None and time.monotonic() < deadline:
+            pid = recorder_pid(out)
+            time.sleep(0.01)
+        if pid is None:
+            return
+        environ = Path(f"/proc/{pid}/environ").read_bytes().decode().split("\0")
+        env = dict(x.split("=", 1) for x in environ if "=" in x)
+        w = subprocess.Popen(
+            [sys.executable, "-c", _CLOCK_WATCH, str(at_ns)],
+            env=bench_env(int(env["ROS_DOMAIN_ID"])),
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        try:
+            line = w.stdout.readline()  # blocks until the clock is reached or it exits
+            if line.strip():
+                seen = json.loads(line)
+                os.kill(pid, signal.SIGSTOP)
+                got.update(stopped_pid=pid, stopped_at_ns=seen["reached_ns"])
+                got["first_ns"] = seen["first_ns"]
+                try:
+                    if ports is not None:
+                        ports["before"] = listening_ports(pid)
+                    time.sleep(seconds)
+                    if ports is not None:
+                        found = shm.inodes(ports["before"])
+                        ports["after"] = {b: found.get(b) for b in ports["before"]}
+                finally:
+                    os.kill(pid, signal.SIGCONT)
+            got["watch_rc"] = w.wait(timeout=30)
+            got["watch_err"] = w.stderr.read()[-2000:]
+        finally:
+            if w.poll() is None:
+                w.kill()
+
+    def guarded() -> None:
+        try:
+            run()
+        except Exception as exc:  # reported by the test's assertion, not lost in the thread
+            got["error"] = repr(exc)
+
+    th = threading.Thread(target=guarded, daemon=True)
+    th.start()
+    got["thread"] = th
+    return got

@@ -24,23 +24,25 @@ clocks, short)."""
 
 from __future__ import annotations
 
-import json
-import subprocess
 import sys
-import threading
 import time
 from pathlib import Path
 
 import pytest
 
 from edl_bench.compare import first_difference
-from edl_bench.harness import bench_env
-from edl_bench.launcher import BenchError, bench_nodes, check_recording, run_bench
+from edl_bench.launcher import (
+    RECORDER_LAG,
+    BenchError,
+    bench_nodes,
+    check_recording,
+    run_bench,
+)
 from edl_bench.scenario import load_scenario
 from edl_ros.bag import read_messages
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from _recorder_stop import recorder_pid, stop_once_recording, stop_repeatedly  # noqa: E402
+from _recorder_stop import stop_at_clock, stop_repeatedly  # noqa: E402
 
 TOPICS = [
     f"/edl/{t}"
@@ -58,6 +60,11 @@ def _missing(bag: Path, n: int) -> dict[str, tuple]:
     return {t: (len(c), c[:3], c[-1:]) for t, c in gone.items() if c}
 
 
+# The drop's cycle at which the mid-run stop comes: past the nodes' start, and far enough
+# from the end (1539) that a 4 s stop must hold the run.
+_MID_CYCLE = 100
+
+
 def test_a_recorder_stopped_mid_run_loses_no_cycle(drop_inprocess, tmp_path):
     """... and Fast DDS keeps the stopped recorder's shared-memory ports. With its default
     port health check (1 s) the other processes took the stopped recorder for dead and
@@ -68,16 +75,22 @@ def test_a_recorder_stopped_mid_run_loses_no_cycle(drop_inprocess, tmp_path):
     its own ports to 10 s (edl_bench.dds.recorder_profile), which a stop of up to about
     6 s never trips.
 
-    The stop comes once the bag holds 20 kB (its first chunk), early in the drop's 1539
-    cycles: stopped once it held 200 kB, the recorder was once stopped so late that the
-    sim never needed to hold the run for it (`recorder_holds` 0)."""
+    The stop comes when the sim's clock reaches the drop's cycle _MID_CYCLE (of 1539), read
+    by a /clock watcher: a 4 s stop is then thousands of cycles of a lock-step, more than
+    the lag at which the sim holds, wherever the recorder already was. Triggered instead
+    by the bag's size, the stop came so late once (a clean clone, two busy cores: at
+    200 kB; again at 20 kB with the faster lock-step of 2026-12-18) that the sim never
+    needed to hold the run for it (`recorder_holds` 0; the bag was whole)."""
+    clocks = [m.log_time_ns for m in read_messages(drop_inprocess, ["/clock"], decode=False)]
     out = tmp_path / "bench"
     ports: dict = {}
-    stopped = stop_once_recording(out, 4.0, ports=ports)
+    got = stop_at_clock(out, clocks[_MID_CYCLE], 4.0, ports=ports)
     t0 = time.monotonic()
     res = run_bench(load_scenario("drop"), 0, out)
     elapsed = time.monotonic() - t0
-    assert stopped, "the recorder was never seen recording"
+    got["thread"].join(timeout=150)
+    assert got.get("stopped_pid"), f"the recorder was never stopped: {got}"
+    assert got["stopped_at_ns"] < clocks[-1] - RECORDER_LAG * (clocks[1] - clocks[0]), got
     assert ports["before"], "the recorder held no shared-memory port while stopped"
     assert ports["after"] == ports["before"], (
         "the stopped recorder's shared-memory ports were made anew (name: inode) "
@@ -108,78 +121,6 @@ def test_a_recorder_starved_again_and_again_loses_nothing(drop_inprocess, tmp_pa
     assert first_difference(out, drop_inprocess, TOPICS) is None
 
 
-# A participant on the bench's domain that stops the recorder (pid argv[2]) for argv[3]
-# seconds once /clock reaches the stamp argv[1], and prints what it did as one JSON line.
-_CLOCK_WATCH = r"""
-import json, os, signal, sys, time
-import rclpy
-from rclpy.qos import QoSProfile, ReliabilityPolicy
-from rosgraph_msgs.msg import Clock
-
-at_ns, pid, seconds = int(sys.argv[1]), int(sys.argv[2]), float(sys.argv[3])
-rclpy.init()
-node = rclpy.create_node("end_wait_watch")
-seen = []
-# depth 1: each spin sees the newest clock, so a watcher slower than the lock-step (a spin
-# costs about a cycle of it) lags by a spin, not by the queue
-node.create_subscription(
-    Clock, "/clock", lambda m: seen.append(m.clock.sec * 10**9 + m.clock.nanosec),
-    QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT),
-)
-got = {"stopped_at_ns": None, "first_ns": None}
-end = time.monotonic() + 120.0
-while time.monotonic() < end:
-    rclpy.spin_once(node, timeout_sec=0.002)
-    if seen and got["first_ns"] is None:
-        got["first_ns"] = seen[0]
-    if seen and max(seen) >= at_ns:
-        os.kill(pid, signal.SIGSTOP)
-        got["stopped_at_ns"] = max(seen)
-        time.sleep(seconds)
-        os.kill(pid, signal.SIGCONT)
-        break
-print(json.dumps(got), flush=True)
-"""
-
-
-def _stop_near_the_end(out: Path, at_ns: int, seconds: float) -> dict:
-    """In a thread: once the recorder writing to `out` runs, start a /clock watcher with its
-    DDS domain (read from /proc) that stops it for `seconds` when the sim's clock reaches
-    `at_ns`. Returns the watcher's report (filled when it is done) and the thread."""
-    got: dict = {}
-
-    def run() -> None:
-        deadline = time.monotonic() + 120.0
-        pid = None
-        while pid is None and time.monotonic() < deadline:
-            pid = recorder_pid(out)
-            time.sleep(0.01)
-        if pid is None:
-            return
-        environ = Path(f"/proc/{pid}/environ").read_bytes().decode().split("\0")
-        env = dict(x.split("=", 1) for x in environ if "=" in x)
-        w = subprocess.run(
-            [sys.executable, "-c", _CLOCK_WATCH, str(at_ns), str(pid), str(seconds)],
-            env=bench_env(int(env["ROS_DOMAIN_ID"])),
-            capture_output=True,
-            text=True,
-            timeout=150,
-        )
-        got.update(json.loads(w.stdout.strip().splitlines()[-1]) if w.returncode == 0 else {})
-        got["watch_rc"], got["watch_err"] = w.returncode, w.stderr[-2000:]
-
-    def guarded() -> None:
-        try:
-            run()
-        except Exception as exc:  # reported by the test's assertion, not lost in the thread
-            got["error"] = repr(exc)
-
-    th = threading.Thread(target=guarded, daemon=True)
-    th.start()
-    got["thread"] = th
-    return got
-
-
 # Cycles before the end at which the recorder is stopped: fewer than the launcher's
 # recorder_lag (400: the sim would hold within the run instead) by more than the recorder
 # may already lag when it is stopped, with room for the watcher's latency on a loaded
@@ -198,16 +139,14 @@ def test_a_recorder_stopped_in_the_last_cycles_holds_the_end_of_the_run(drop_inp
     the nodes exit while it is stopped and the messages it had not taken are lost (seen:
     the bag 126 radar measurements short). Every stream whole, the bytes those of the
     in-process run."""
-    from edl_bench.launcher import RECORDER_LAG
-
     assert _END_CYCLES < RECORDER_LAG
     clocks = [m.log_time_ns for m in read_messages(drop_inprocess, ["/clock"], decode=False)]
     at_ns = clocks[-_END_CYCLES]
     out = tmp_path / "bench"
-    got = _stop_near_the_end(out, at_ns, 3.0)
+    got = stop_at_clock(out, at_ns, 3.0)
     res = run_bench(load_scenario("drop"), 0, out)
     got["thread"].join(timeout=150)
-    assert got.get("stopped_at_ns"), f"the recorder was never stopped near the end: {got}"
+    assert got.get("stopped_pid"), f"the recorder was never stopped near the end: {got}"
     assert got["first_ns"] < at_ns, got  # the watcher saw the run before the stop's stamp
     assert got["stopped_at_ns"] <= clocks[-1], (got, clocks[-1])
     assert res["recorder_holds"] == 0, res  # no hold within the run: the stop came late
