@@ -236,3 +236,15 @@ def outer(a: np.ndarray, b: np.ndarray, C: np.ndarray) -> None:
     for i in range(a.shape[0]):
         for j in range(b.shape[0]):
             C[i, j] = 0.0 + a[i] * b[j]
+
+
+@njit
+def inv(A: np.ndarray, out: np.ndarray) -> int:
+    """numpy.linalg.inv(A) of a float64 (n, n) matrix into `out` (C-ordered): numpy's
+    call, LAPACK's dgesv of A against the identity. A is left as it is. Returns LAPACK's
+    info (not 0: A singular, where numpy raises LinAlgError("Singular matrix"))."""
+    n = A.shape[0]
+    for i in range(n):
+        for j in range(n):
+            out[i, j] = 1.0 if i == j else 0.0
+    return gesv(A.copy(), out)

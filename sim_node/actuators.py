@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from edl_core.jit import njit
 from edl_core.params import STANDARD_GRAVITY, Qty
 
 RCS_SCHEMA = {
@@ -47,16 +48,13 @@ class Thrusters:
 
     def wrench(self, fraction: np.ndarray, cg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Cycle-average body force [N] and moment about `cg` [N m] for per-thruster
-        on-fractions in [0, 1] (the last call's result kept: each powered cycle's burn
-        builds a new model and sets the same wrench on it again)."""
-        f = np.clip(np.asarray(fraction, dtype=float), 0.0, 1.0)
-        key = (f.tobytes(), np.asarray(cg, dtype=float).tobytes())
-        last = self.__dict__.get("_wrench_last")  # a new model sets the same one again
-        if last is None or last[0] != key:
-            F = (f[:, None] * self.directions * self.thrust).sum(axis=0)
-            M = (self._arms(cg) * (f * self.thrust)[:, None]).sum(axis=0)
-            last = self.__dict__["_wrench_last"] = (key, F, M)
-        return last[1].copy(), last[2].copy()
+        on-fractions in [0, 1]: numpy's
+        F = (f[:, None] * directions * thrust).sum(axis=0) and
+        M = (arms * (f * thrust)[:, None]).sum(axis=0) of f = clip(fraction, 0, 1), to the
+        bit (_wrench_sums; the engines' duties change every powered cycle)."""
+        F, M = np.empty(3), np.empty(3)
+        _wrench_sums(_f64(fraction), self.directions, self._arms(cg), self.thrust, F, M)
+        return F, M
 
     def _arms(self, cg: np.ndarray) -> np.ndarray:
         """(positions - cg) x directions [m], per thruster: the same while the CG stays
@@ -97,3 +95,39 @@ def engines_from(d: dict) -> Thrusters:
             # exhaust points down (+x) and outward; the force on the lander is the opposite
             dirs.append(-(np.cos(cant) * np.array([1.0, 0, 0]) + np.sin(cant) * radial))
     return Thrusters(np.array(pos), np.array(dirs), float(d["thrust"]), float(d["isp"]))
+
+
+def _f64(a) -> np.ndarray:
+    """A contiguous float64 vector (as given when it already is one)."""
+    if type(a) is np.ndarray and a.dtype == np.float64 and a.flags.c_contiguous:
+        return a
+    return np.ascontiguousarray(a, dtype=float)
+
+
+@njit
+def _wrench_sums(
+    f: np.ndarray, d: np.ndarray, arms: np.ndarray, thrust: float, F: np.ndarray, M: np.ndarray
+) -> None:
+    """Thrusters.wrench's sums into F and M with numpy's operations in numpy's order: the
+    clip as np.clip does it (a NaN and a -0.0 pass through), each product as numpy's
+    broadcasting forms it ((f d) thrust; arm (f thrust)), and a sum over the first axis of
+    an (n, 3) array row after row from the first (numpy's reduction of a non-contiguous
+    axis: no pairwise blocks; of no rows, zeros)."""
+    if f.shape[0] == 0:
+        F[:] = 0.0
+        M[:] = 0.0
+    for i in range(f.shape[0]):
+        c = f[i]
+        if c < 0.0:
+            c = 0.0
+        if c > 1.0:
+            c = 1.0
+        ct = c * thrust
+        for j in range(3):
+            fj = (c * d[i, j]) * thrust
+            mj = arms[i, j] * ct
+            if i == 0:
+                F[j], M[j] = fj, mj
+            else:
+                F[j] += fj
+                M[j] += mj

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from edl_core import blas
 from edl_core.rotation import rpy_to_dcm
 
 from . import dynamics as dyn
@@ -124,7 +125,8 @@ def refresh_body(M: dyn.Model, train: Train, i: int, v: Vehicle) -> None:
     M.b_air_lat[i] = b.air_lateral
     M.b_air_pt[i] = np.asarray(b.air_point, float)
     M.b_J[i] = b.J
-    M.b_Jinv[i] = np.linalg.inv(b.J)
+    if blas.inv(np.ascontiguousarray(b.J, dtype=float), M.b_Jinv[i]) != 0:  # numpy's inv
+        raise np.linalg.LinAlgError(f"Singular matrix: the inertia of body {b.name!r}")
     M.b_aero[i] = b.aero_kind
     M.b_aero_par[i] = b.aero_par
     M.b_aero_pt[i] = np.asarray(b.aero_point, float)

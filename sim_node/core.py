@@ -178,14 +178,15 @@ class TruthSim(Sensing, Commands):
 
     def _reset_solver(self) -> None:
         """What a new model starts from: no slack seen, no cached stop mode or wrench, the
-        step's scratch and diagnostics zero, the wrenches set again."""
+        step's scratch and diagnostics zero. Its wrenches are set by the next apply(), or
+        at the next advance() if none comes first (`_wrench_key` None): a burning cycle's
+        model refresh is followed by the next cycle's command, which sets them anyway."""
         self._slack_seen = 0
         self._stop_cache = None
         self._wrench_key = None
         self.yprev = np.zeros_like(self.y)
         self.diag_b = np.zeros((len(self.train.bodies), dyn.N_DIAG_BODY))
         self.diag_l = np.zeros((len(self.train.lines), 3))
-        self._set_wrenches()
 
     def _unpacked(self) -> tuple[Train, np.ndarray]:
         """The train at the current state, and the IMU accumulators."""
@@ -258,6 +259,8 @@ class TruthSim(Sensing, Commands):
         fresh = False  # the figures the last rk4_cycle returned are those of the end state
         nb = len(self.train.bodies)
         while n > 0:
+            if self._wrench_key is None:  # a new model (a repack, a burn, a stop's repack)
+                self._set_wrenches()  # that no command has set the wrenches of yet
             mode, sb, sb2, pts, dist = self._stop_mode()
             pb = self._carrier_index() if self.probe_ahead else -1
             t, done, stopped, q_end, slack, r0, below, mach, agl = rk4_cycle(

@@ -18,6 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
+from edl_core import blas
+from edl_core.jit import njit
 from edl_core.params import (
     Opt,
     Qty,
@@ -131,14 +133,51 @@ class LineDef:
 
 
 def combine(parts: list[Part]) -> tuple[float, np.ndarray, np.ndarray]:
-    """Mass [kg], CG [m] and inertia about that CG [kg m^2] of rigidly joined parts."""
-    m = sum(p.mass for p in parts)
-    cg = sum(p.mass * p.cg for p in parts) / m
-    J = np.zeros((3, 3))
-    for p in parts:
-        d = p.cg - cg
-        J += p.J + p.mass * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
+    """Mass [kg], CG [m] and inertia about that CG [kg m^2] of rigidly joined parts: m =
+    sum of the masses, cg = sum(m_i cg_i) / m, J = sum(J_i + m_i (|d_i|^2 I - d_i d_i^T))
+    with d_i = cg_i - cg (_combine: numpy's and Python's operations in their order; the
+    lander's body is combined again at every burning cycle)."""
+    cg, J = np.empty(3), np.empty((3, 3))
+    m = _combine(
+        np.array([p.mass for p in parts], dtype=float),
+        np.array([p.cg for p in parts], dtype=float).reshape(len(parts), 3),
+        np.array([p.J for p in parts], dtype=float).reshape(len(parts), 3, 3),
+        cg,
+        J,
+    )
     return m, cg, J
+
+
+@njit
+def _combine(
+    masses: np.ndarray, cgs: np.ndarray, Js: np.ndarray, cg: np.ndarray, J: np.ndarray
+) -> float:
+    """combine's sums, each as its numpy form makes it: Python's sum() from 0 (a float
+    sum, then an array sum 0 + m_0 cg_0 + ...), numpy's dot of d with itself (BLAS,
+    edl_core.blas.dot), |d|^2 times the identity less the outer product, element by
+    element, added to a zero J part by part."""
+    k = masses.shape[0]
+    m = 0.0
+    for a in range(k):
+        m += masses[a]
+    for j in range(3):
+        s = 0.0
+        for a in range(k):
+            s += masses[a] * cgs[a, j]
+        cg[j] = s / m
+    d = np.empty(3)
+    for r in range(3):
+        for c in range(3):
+            J[r, c] = 0.0
+    for a in range(k):
+        for j in range(3):
+            d[j] = cgs[a, j] - cg[j]
+        dd = blas.dot(3, d, d)
+        for r in range(3):
+            for c in range(3):
+                eye = 1.0 if r == c else 0.0
+                J[r, c] += Js[a, r, c] + masses[a] * (dd * eye - d[r] * d[c])
+    return m
 
 
 @dataclass

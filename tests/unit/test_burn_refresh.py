@@ -123,21 +123,72 @@ def test_off_on_off_sets_the_wrenches_each_time():
     assert sim.propellant == p1 and not sim.model.b_fext.any()
 
 
-def test_thruster_wrench_cache_follows_the_fractions_and_the_cg():
-    """Thrusters.wrench keeps its last result: any change of the fractions or the CG
-    computes it again (equal to a fresh thruster set's), and callers get their own arrays."""
-    import copy
+def _wrench_numpy(th, fraction, cg):
+    """Thrusters.wrench as numpy forms it (the reference its kernel reproduces)."""
+    f = np.clip(np.asarray(fraction, dtype=float), 0.0, 1.0)
+    arms = np.cross(th.positions - cg, th.directions)
+    F = (f[:, None] * th.directions * th.thrust).sum(axis=0)
+    M = (arms * (f * th.thrust)[:, None]).sum(axis=0)
+    return F, M
 
+
+def test_thruster_wrench_is_numpys_to_the_bit():
+    """Thrusters.wrench (a compiled sum) equals its numpy form bit for bit, for the engines
+    and the RCS, over random fractions (out of range ones, -0.0 and NaN among them: the
+    clip passes the last two) and CGs as a burn moves them; callers get their own arrays."""
     sim = make_sim(load_scenario("drop"), 0)
-    th = sim.vehicle.engines
     rng = np.random.default_rng(5)
-    cgs = [np.array([1.0, 0.0, 0.0]), np.array([1.0, 0.01, 0.0])]
-    fracs = [rng.uniform(0, 1, th.n), rng.uniform(0, 1, th.n)]
-    for f, cg in [(0, 0), (0, 0), (1, 0), (1, 1), (0, 1), (0, 0)]:
-        fresh = copy.deepcopy(th)
-        fresh.__dict__.pop("_wrench_last", None)
-        fresh.__dict__.pop("_arms_last", None)
-        got, want = th.wrench(fracs[f], cgs[cg]), fresh.wrench(fracs[f], cgs[cg])
-        assert got[0].tolist() == want[0].tolist() and got[1].tolist() == want[1].tolist()
+    for th in (sim.vehicle.engines, sim.vehicle.rcs):
+        for trial in range(300):
+            f = rng.uniform(-0.2, 1.2, th.n) * (rng.random(th.n) < 0.8)
+            if trial % 7 == 0:
+                f[rng.integers(th.n)] = -0.0
+            if trial % 11 == 0:
+                f[rng.integers(th.n)] = np.nan
+            cg = np.array([1.0, 0.0, 0.0]) + rng.normal(0, 10.0 ** rng.integers(-9, -1), 3)
+            got, want = th.wrench(f, cg), _wrench_numpy(th, f, cg)
+            assert got[0].tobytes() == want[0].tobytes(), (trial, got[0], want[0])
+            assert got[1].tobytes() == want[1].tobytes(), (trial, got[1], want[1])
+        got = th.wrench(f, cg)
         got[0][:] = np.nan  # the caller's own arrays
-    assert np.isfinite(th.wrench(fracs[0], cgs[0])[0]).all()
+        assert th.wrench(f, cg)[0].tobytes() == _wrench_numpy(th, f, cg)[0].tobytes()
+
+
+def _combine_numpy(parts):
+    m = sum(p.mass for p in parts)
+    cg = sum(p.mass * p.cg for p in parts) / m
+    J = np.zeros((3, 3))
+    for p in parts:
+        d = p.cg - cg
+        J += p.J + p.mass * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
+    return m, cg, J
+
+
+def test_combine_and_the_inertias_inverse_are_numpys_to_the_bit():
+    """sim_node.vehicle.combine (compiled) equals its Python and numpy form bit for bit,
+    over the vehicle's own part sets and random ones of one to five parts; the model's
+    inverse inertia (edl_core.blas.inv) equals numpy.linalg.inv's."""
+    from edl_core import blas
+    from sim_node.vehicle import Part, combine
+
+    sim = make_sim(load_scenario("nominal"), 0)
+    rng = np.random.default_rng(11)
+    sets = [[sim.vehicle.parts[n] for n in names] for names in (
+        ("lander",), ("backshell", "lander"), tuple(sim.vehicle.parts)
+    )]  # fmt: skip
+    for _ in range(300):
+        k = int(rng.integers(1, 6))
+        parts = []
+        for j in range(k):
+            A = rng.normal(0, 1, (3, 3))
+            J = A @ A.T + np.eye(3) * rng.uniform(0.1, 100)
+            cg = rng.normal(0, 10.0 ** rng.integers(-3, 2), 3)
+            parts.append(Part(f"p{j}", float(rng.uniform(0.5, 600)), cg, J))
+        sets.append(parts)
+    for parts in sets:
+        (m, cg, J), (m0, cg0, J0) = combine(parts), _combine_numpy(parts)
+        assert m == m0 and cg.tobytes() == cg0.tobytes() and J.tobytes() == J0.tobytes()
+        out = np.empty((3, 3))
+        assert blas.inv(J, out) == 0
+        assert out.tobytes() == np.linalg.inv(J).tobytes()
+    assert blas.inv(np.zeros((3, 3)), np.empty((3, 3))) != 0  # singular: numpy raises
