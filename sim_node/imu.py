@@ -135,6 +135,10 @@ def _apply_errors(
             out[i] = y
 
 
+# cycles of random-walk draws taken from the generator at once (ImuModel.measure)
+_DRAWS = 512
+
+
 class ImuModel:
     """Errors of a strapdown IMU applied to the ideal per-cycle increments.
 
@@ -158,6 +162,12 @@ class ImuModel:
         self._q = np.where(self._quantised, q, 1.0)
         self.residual = np.zeros(6)
         self._dt = math.nan  # the interval of the terms measure() caches
+        # the per-cycle standard normal draws, _DRAWS cycles at a time: numpy's generator
+        # gives a block's rows as the same number of separate draws of 6 would (nothing
+        # else draws from this generator after the turn-on errors; the block is part of
+        # the pickled core, so a checkpoint resumes on the draws it had not used)
+        self._z = np.empty((0, 6))
+        self._zi = 0
 
     @classmethod
     def from_file(cls, path: str | Path, seed: int = 0) -> ImuModel:
@@ -174,7 +184,11 @@ class ImuModel:
             self._bias_dt = self._bias * dt
             self._walk_dt = self._walk * math.sqrt(dt)
             self._lim = self._range * dt
-        z = self.rng.standard_normal(6)
+        zi = self._zi
+        if zi >= self._z.shape[0]:
+            self._z, zi = self.rng.standard_normal((_DRAWS, 6)), 0
+        z = self._z[zi]
+        self._zi = zi + 1
         out = np.empty(6)
         _apply_errors(
             _f64(ideal.delta_v),

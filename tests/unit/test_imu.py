@@ -186,3 +186,53 @@ def test_a_triad_without_quantum_passes_its_increments_unrounded(tmp_path):
         out = m.measure(_sample(k, dv, da))
         assert np.array_equal(out.delta_angle, da)
         assert np.allclose(out.delta_v / q, np.round(out.delta_v / q), atol=1e-9)
+
+
+def test_block_draws_are_the_per_cycle_draws_and_a_pickle_resumes_on_them():
+    """The model takes its random-walk draws from the generator in blocks (sim_node.imu
+    _DRAWS cycles at a time). Its outputs over several blocks equal a numpy form of the
+    model that draws six normals per cycle from the same seeded generator, to the bit;
+    a model pickled mid-block (a checkpoint) and restored goes on with the same outputs."""
+    import pickle
+
+    from edl_core import seeds
+    from sim_node import imu as imu_mod
+
+    p = ImuParams.from_file(PHOENIX_IMU)
+    m = ImuModel(p, 3)
+    rng = seeds.rng(3, "imu")
+    a, g = p.accel, p.gyro
+    scale = np.concatenate(
+        [a.scale_factor_sigma * rng.standard_normal(3), np.zeros(3)]
+    )  # drawn in the model's order: accelerometer scale, bias, then gyro scale, bias
+    bias = np.concatenate([a.bias_sigma * rng.standard_normal(3), np.zeros(3)])
+    scale[3:] = g.scale_factor_sigma * rng.standard_normal(3)
+    bias[3:] = g.bias_sigma * rng.standard_normal(3)
+    walk = np.repeat([a.random_walk, g.random_walk], 3)
+    lim = np.repeat([a.range, g.range], 3) * DT
+    q = np.repeat([a.quantum, g.quantum], 3)
+    residual = np.zeros(6)
+    rs = np.random.default_rng(4)
+    n = 2 * imu_mod._DRAWS + 37
+    twin = None
+    for k in range(1, n):
+        dv, da = rs.normal(0, 0.2, 3), rs.normal(0, 1e-3, 3)
+        x = np.concatenate([dv, da])
+        y = (1.0 + scale) * x + bias * DT
+        y = y + walk * math.sqrt(DT) * rng.standard_normal(6)
+        y = np.minimum(np.maximum(y, -lim), lim)
+        total = residual + y
+        want = np.where(q > 0, np.round(total / np.where(q > 0, q, 1.0)) * q, y)
+        residual = np.where(q > 0, total - want, residual)
+        got = m.measure(_sample(k, dv, da))
+        assert got.delta_v.tobytes() == want[:3].tobytes(), k
+        assert got.delta_angle.tobytes() == want[3:].tobytes(), k
+        if k == imu_mod._DRAWS + 5:
+            twin = pickle.loads(pickle.dumps(m))
+            rest = [(k2, rs.normal(0, 0.2, 3), rs.normal(0, 1e-3, 3)) for k2 in range(k + 1, n)]
+            outs = [m.measure(_sample(k2, dv2, da2)) for k2, dv2, da2 in rest]
+            for (k2, dv2, da2), o in zip(rest, outs, strict=True):
+                t = twin.measure(_sample(k2, dv2, da2))
+                assert t.delta_v.tobytes() == o.delta_v.tobytes(), k2
+            break
+    assert twin is not None
