@@ -40,6 +40,7 @@ from edl_core.names import FswPhase
 from edl_core.params import inertia_tensor
 from edl_core.rotation import cross, norm
 
+from . import descent_kernel as dk
 from .control_model import (
     axis_groups,
     body_dcm,
@@ -113,10 +114,84 @@ class DescentControl:
         self.phase: str | None = None
         self.t_phase = 0.0
         self.burned = 0.0  # [kg] propellant used by the commanded duties (own estimate)
-        self.push_enu: np.ndarray | None = None
-        self.a_ref: float | None = None
-        self.eta = 1.0  # thrust efficiency estimate: sensed / modelled axial acceleration
-        self._axial_prev = 0.0  # [N] modelled axial thrust of the last cycle's duties
+        # what outlives a cycle, as the compiled cycle reads and writes it (descent_kernel):
+        # the tip-up's push direction and the planned deceleration (each with its "set"
+        # flag: None until then), the thrust efficiency estimate (sensed / modelled axial
+        # acceleration) and the modelled axial thrust [N] of the last cycle's duties
+        self._st = np.zeros(dk.N_ST)
+        self._st[dk.ST_ETA] = 1.0
+        self._par = self._kernel_params()
+        self._neg_b0 = np.ascontiguousarray(-self.B[0])
+        self._P = np.ascontiguousarray(self.P, dtype=float)
+        self._out = np.zeros(dk.N_OUT)
+
+    def _kernel_params(self) -> np.ndarray:
+        """descent_kernel's parameter vector: the file's values, and those the numpy form
+        derives with Python's math in each cycle (the same values)."""
+        p, par = self.p, np.zeros(dk.N_PAR)
+        par[dk.P_KP_OVER_KD], par[dk.P_KD] = self.kp / self.kd, self.kd
+        par[dk.P_MAX_SLEW] = p["max_slew_rate"]
+        par[dk.P_HGAIN], par[dk.P_VGAIN] = p["horizontal_gain"], p["vertical_gain"]
+        par[dk.P_GATE_SPEED], par[dk.P_GATE_ALT] = p["gate_speed"], p["gate_altitude"]
+        par[dk.P_TAN_CV_TILT] = math.tan(p["max_constant_velocity_tilt"])
+        par[dk.P_MIN_DEC], par[dk.P_MAX_DEC] = p["min_deceleration"], p["max_deceleration"]
+        par[dk.P_SPEED_GAIN], par[dk.P_MIN_DIR_SPEED] = p["speed_gain"], p["min_direction_speed"]
+        gt = p["max_gravity_turn_tilt"]
+        par[dk.P_GT_TILT], par[dk.P_SIN_GT_TILT], par[dk.P_COS_GT_TILT] = (
+            gt,
+            math.sin(gt),
+            math.cos(gt),
+        )
+        par[dk.P_TIP_MIN_HSPEED] = p["tip_up_min_horizontal_speed"]
+        par[dk.P_SIN_TIP] = math.sin(p["tip_up_tilt"])
+        par[dk.P_COS_TIP] = math.cos(p["tip_up_tilt"])
+        par[dk.P_TIP_THROTTLE] = p["tip_up_throttle"]
+        par[dk.P_TE_MIN_FRACTION] = p["thrust_estimate_min_fraction"]
+        par[dk.P_AXIAL_PER_DUTY] = self.axial_per_duty
+        par[dk.P_TE_MIN], par[dk.P_TE_MAX] = p["thrust_estimate_min"], p["thrust_estimate_max"]
+        par[dk.P_TE_TC] = p["thrust_estimate_time_constant"]
+        par[dk.P_MIN_COS_TILT], par[dk.P_MAX_DUTY] = p["min_cos_tilt"], self.max_duty
+        par[dk.P_GM] = self.gm
+        return par
+
+    @property
+    def eta(self) -> float:
+        """Thrust efficiency estimate: sensed / modelled axial acceleration."""
+        return float(self._st[dk.ST_ETA])
+
+    @eta.setter
+    def eta(self, value: float) -> None:
+        self._st[dk.ST_ETA] = value
+
+    @property
+    def a_ref(self) -> float | None:
+        """[m/s^2] the gravity turn's planned deceleration (None until planned)."""
+        return float(self._st[dk.ST_A_REF]) if self._st[dk.ST_A_REF_SET] else None
+
+    @property
+    def push_enu(self) -> np.ndarray | None:
+        """The tip-up's horizontal push direction (unit, east and north; None until set)."""
+        st = self._st
+        return st[[dk.ST_PUSH_E, dk.ST_PUSH_N]].copy() if st[dk.ST_PUSH_SET] else None
+
+    @a_ref.setter
+    def a_ref(self, value: float | None) -> None:
+        self._st[dk.ST_A_REF_SET] = value is not None
+        self._st[dk.ST_A_REF] = 0.0 if value is None else value
+
+    @push_enu.setter
+    def push_enu(self, value: np.ndarray | None) -> None:
+        self._st[dk.ST_PUSH_SET] = value is not None
+        if value is not None:
+            self._st[dk.ST_PUSH_E], self._st[dk.ST_PUSH_N] = value[0], value[1]
+
+    @property
+    def _axial_prev(self) -> float:
+        return float(self._st[dk.ST_AXIAL_PREV])
+
+    @_axial_prev.setter
+    def _axial_prev(self, value: float) -> None:
+        self._st[dk.ST_AXIAL_PREV] = value
 
     # ------------------------------------------------------------------ guidance
     def gate_reached(self, nav: NavState) -> bool:
@@ -211,7 +286,56 @@ class DescentControl:
 
     # ------------------------------------------------------------------ cycle
     def update(self, nav: NavState, phase: str, dt: float) -> tuple[list[float], dict]:
-        """One cycle: 12 engine duties (0..max_duty) and a diagnostics dict."""
+        """One cycle: 12 engine duties (0..max_duty) and a diagnostics dict. The powered
+        and constant-velocity laws run as one compiled call (descent_kernel.descent_cycle:
+        the numpy form's operations, in its order); `update_numpy` is that form."""
+        if phase not in PHASES:
+            raise ValueError(f"unknown descent phase {phase!r} (known: {PHASES})")
+        if phase != self.phase:
+            self.phase, self.t_phase = phase, float(nav.t)
+            self._st[[dk.ST_A_REF, dk.ST_A_REF_SET, dk.ST_PUSH_SET]] = 0.0  # a_ref, push_enu: None
+        m = float(nav.mass) if math.isfinite(nav.mass) else self.m_sep - self.burned
+        J = self.J_sep * (m / self.m_sep)  # propellant spread like the dry mass (E)
+        w = _f64(nav.w_body)
+        duty = np.zeros(self.n)
+        rcs = np.zeros(self.n_rcs)
+        diag: dict = {"phase": phase, "mode": phase, "mass": m}
+        if phase in (FswPhase.POWERED_DESCENT, FswPhase.CONSTANT_VELOCITY):
+            cv = phase == FswPhase.CONSTANT_VELOCITY
+            tip = not cv and nav.t - self.t_phase < self.p["tip_up_duration"] - 1e-9
+            o = self._out
+            law = dk.descent_cycle(
+                cv, tip, _f64(nav.q_body_mci), _f64(nav.r_mci), _f64(nav.up_body),
+                _f64(nav.v_enu), float(nav.altitude), _f64(nav.f_body), w, m, J, dt,
+                self._P, self._neg_b0, self._par, self._st, duty, o,
+            )  # fmt: skip
+            o = o.tolist()
+            diag["mode"] = _LAW_MODE[law]
+            if law == dk.LAW_GRAVITY_TURN:
+                diag.update(v_ref=o[dk.O_V_REF], a_ref=o[dk.O_A_REF])
+            diag.update(
+                moment_scale=o[dk.O_MOMENT_SCALE],
+                throttle=o[dk.O_THROTTLE],
+                throttle_limited=o[dk.O_THROTTLE_LIMITED] != 0.0,
+                thrust_request=o[dk.O_THRUST_REQUEST],
+                moment_request=np.array(o[dk.O_MOMENT_Y : dk.O_MOMENT_Z + 1]),
+                thrust_efficiency=o[dk.O_ETA],
+                thrust_direction_enu=np.array(o[dk.O_DIR_E : dk.O_DIR_U + 1]),
+                pointing_error=o[dk.O_POINTING_ERROR],
+                tilt=o[dk.O_TILT],
+            )
+        if phase != "landed":
+            rcs = self._roll_damping(w, J, dt)
+        axial, total = dk.after_duties(self._neg_b0, duty)
+        self._st[dk.ST_AXIAL_PREV] = axial
+        self.burned += total * self.flow_per_duty * dt
+        diag["rcs_on_time"] = rcs.tolist()
+        diag["propellant_used"] = self.burned
+        return duty.tolist(), diag
+
+    def update_numpy(self, nav: NavState, phase: str, dt: float) -> tuple[list[float], dict]:
+        """update's numpy form: the reference the compiled cycle is held to, bit for bit
+        (tests/unit/test_descent_kernel.py). It carries the same state."""
         if phase not in PHASES:
             raise ValueError(f"unknown descent phase {phase!r} (known: {PHASES})")
         if phase != self.phase:
@@ -267,3 +391,17 @@ class DescentControl:
         diag["rcs_on_time"] = [float(x) for x in rcs]
         diag["propellant_used"] = self.burned
         return [float(x) for x in duty], diag
+
+
+_LAW_MODE = {
+    dk.LAW_CONSTANT_VELOCITY: "constant_velocity",
+    dk.LAW_TIP_UP: "tip_up",
+    dk.LAW_GRAVITY_TURN: "gravity_turn",
+}
+
+
+def _f64(a) -> np.ndarray:
+    """A contiguous float64 vector (as given when it already is one)."""
+    if type(a) is np.ndarray and a.dtype == np.float64 and a.flags.c_contiguous:
+        return a
+    return np.ascontiguousarray(a, dtype=float)

@@ -232,11 +232,11 @@ def entry_cycle(
             if not was_on[i]:
                 new += 1
         was_on[i] = now
-    return n_on, new, _sum(on)
+    return n_on, new, numpy_sum(on)
 
 
 @njit
-def _sum(a: np.ndarray) -> float:
+def numpy_sum(a: np.ndarray) -> float:
     """numpy's float64 sum of a contiguous array of up to 128 elements (eight partial sums
     from 8 elements on, added in a fixed tree; a plain running sum below 8; numpy splits
     longer arrays in halves, which this does not: the entry control sums 8 on-times)."""

@@ -453,6 +453,7 @@ def warm_up() -> None:
         q, r, v, z3, z3, 0.0, np.eye(3), z3, 1.0, 0.0, P, H, np.zeros(3), e.copy(), e.copy()
     )
     gravity_into(1.0, 0.0, 0.0, 1.0, 1.0, 0.0, np.zeros(3))
-    from fsw_node import entry_kernel
+    from fsw_node import descent_kernel, entry_kernel
 
     entry_kernel.warm_up()
+    descent_kernel.warm_up()

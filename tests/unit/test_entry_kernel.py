@@ -213,12 +213,12 @@ def test_attitude_error_edges_equal_the_numpy_form():
 
 
 def test_the_kernels_sum_is_numpys_up_to_128_elements():
-    """entry_kernel._sum (the summed on-time) against np.sum itself, every length 1..128,
+    """entry_kernel.numpy_sum (the summed on-time) against np.sum itself, every length 1..128,
     magnitudes mixed so that the order of the additions shows in the result."""
-    from fsw_node.entry_kernel import _sum
+    from fsw_node.entry_kernel import numpy_sum
 
     rng = np.random.default_rng(9)
     for n in range(1, 129):
         for _ in range(50):
             x = rng.standard_normal(n) * rng.choice([1.0, 1e8, 1e-8], n)
-            assert _sum(x) == float(np.sum(x)), n
+            assert numpy_sum(x) == float(np.sum(x)), n
