@@ -45,6 +45,11 @@ from fsw_node.core import FswOutput
 
 
 def _warm() -> None:
+    """The compiled kernels loaded (or compiled) before anything is timed: the truth's,
+    by a few drop cycles, and the flight software's (as fsw_node does at its start)."""
+    from fsw_node.kernels import warm_up
+
+    warm_up()
     sim = cores.make_sim(load_scenario("drop"), 0)
     for _ in range(20):
         sim.apply(Command(sim.cycle, sim.t))
