@@ -313,7 +313,7 @@ def run_bench(scenario: str = "nominal", price: bool = True) -> dict:
     """Sim-time to wall-time ratios of the full scenario on the ROS 2 bench (separate
     processes over DDS, lock-step, recorded) and in process (recorded), in one run; with
     `price`, what the bench's DDS messages cost at this host's price of one (dds_price)."""
-    from edl_bench.bench_dds import dds_floor, dds_price
+    from edl_bench.bench_dds import dds_or_error, dds_price
     from edl_bench.inprocess import run_inprocess
     from edl_bench.launcher import run_bench as bench
     from edl_ros.bag import topics as bag_topics
@@ -328,8 +328,7 @@ def run_bench(scenario: str = "nominal", price: bool = True) -> dict:
         counts = {name: info.count for name, info in bag_topics(Path(tmp) / "bench").items()}
     dds = None
     if price:
-        cost = dds_price()
-        dds = {"price": cost, **dds_floor(counts, bn["cycles"], bn.get("readers", {}), cost)}
+        dds, err = dds_or_error(dds_price, counts, bn["cycles"], bn.get("readers", {}))
     return {
         "scenario": scenario,
         "sim_time_s": ip["sim_time_s"],
@@ -346,6 +345,7 @@ def run_bench(scenario: str = "nominal", price: bool = True) -> dict:
         "bench_recorder_wait_s": bn.get("recorder_wait_s", 0.0),
         "bench_recorder_end_wait_s": bn.get("recorder_end_wait_s", 0.0),
         "bench_dds": dds,
+        "bench_dds_error": None if dds is not None or not price else err,
     }
 
 
@@ -376,6 +376,11 @@ def main_bench() -> int:
         "after the last for its last messages"
     )
     d = r["bench_dds"]
+    if r.get("bench_dds_error"):
+        print(
+            f"  one DDS message here: not priced (the probe failed twice; the last: "
+            f"{r['bench_dds_error']})"
+        )
     if d is not None:
         pr = d["price"]
         share = d["cpu_ms"] / sum(cpu.values()) if cpu else math.nan

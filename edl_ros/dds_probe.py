@@ -17,6 +17,7 @@ the DDS profile (edl_bench.harness.bench_env).
 from __future__ import annotations
 
 import argparse
+import faulthandler
 import json
 import sys
 import time
@@ -25,6 +26,8 @@ from collections.abc import Sequence
 TOPIC = "/edl_dds_probe"
 TYPE = "std_msgs/msg/UInt8MultiArray"
 WARM = 100  # messages sent before the timed ones (discovery settled, buffers allocated)
+IDLE_S = 3.0  # [s] a reader that took messages and then none for this long stops
+HANG_GRACE = 10.0  # [s] past its deadline, a reader dumps its stacks and exits 1
 
 
 def _payload(size: int) -> bytes:
@@ -51,20 +54,29 @@ def _node(role: str):
 
 
 def _sub(count: int, timeout: float) -> dict:
+    # A reader that overruns its deadline by HANG_GRACE s (seen about once in ten probes:
+    # a reader process still there 30 s after its deadline, its cause not caught) writes
+    # every thread's stack to stderr and exits 1, so the caller's error shows where it
+    # hung instead of waiting on it.
+    faulthandler.dump_traceback_later(timeout + HANG_GRACE, exit=True)
     node, ex, cls, q = _node("sub")
-    got, c0, c1 = [0], [0.0], [0.0]
+    got, c0, c1, last = [0], [0.0], [0.0], [0.0]
 
     def cb(_data: bytes) -> None:
         got[0] += 1
         if got[0] == 1:
             c0[0] = time.process_time()
         c1[0] = time.process_time()
+        last[0] = time.monotonic()
 
     node.create_subscription(cls, TOPIC, cb, q, raw=True)
     deadline = time.monotonic() + timeout
     while got[0] < count + WARM and time.monotonic() < deadline:
         ex.spin_once(timeout_sec=0.2)
+        if got[0] and time.monotonic() - last[0] > IDLE_S:
+            break  # the publisher is done (or gone): what was lost stays lost
     n = got[0]
+    faulthandler.cancel_dump_traceback_later()
     return {"role": "sub", "taken": n, "cpu_us_per_msg": (c1[0] - c0[0]) / max(n - 1, 1) * 1e6}
 
 
