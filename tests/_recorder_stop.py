@@ -39,6 +39,22 @@ def listening_ports(pid: int) -> dict[str, int | None]:
     return {b: found.get(b) for b in bases}
 
 
+def _hold_stopped(pid: int, seconds: float, ports: dict | None) -> None:
+    """Stop process `pid` (SIGSTOP) for `seconds`, then let it go on, whatever fails
+    meanwhile; `ports`, if given, gets its listening ports as it was stopped ("before")
+    and as it goes on ("after"), each with its file's inode (listening_ports)."""
+    os.kill(pid, signal.SIGSTOP)
+    try:
+        if ports is not None:
+            ports["before"] = listening_ports(pid)
+        time.sleep(seconds)
+        if ports is not None:
+            found = shm.inodes(ports["before"])
+            ports["after"] = {b: found.get(b) for b in ports["before"]}
+    finally:
+        os.kill(pid, signal.SIGCONT)
+
+
 def stop_once_recording(
     out: Path, seconds: float, min_bytes: int = 20_000, ports: dict | None = None
 ) -> list[int]:
@@ -55,15 +71,8 @@ def stop_once_recording(
             pid = recorder_pid(out)
             mcaps = list(out.glob("*.mcap"))
             if pid and mcaps and mcaps[0].stat().st_size > min_bytes:
-                os.kill(pid, signal.SIGSTOP)
                 stopped.append(pid)
-                if ports is not None:
-                    ports["before"] = listening_ports(pid)
-                time.sleep(seconds)
-                if ports is not None:
-                    found = shm.inodes(ports["before"])
-                    ports["after"] = {b: found.get(b) for b in ports["before"]}
-                os.kill(pid, signal.SIGCONT)
+                _hold_stopped(pid, seconds, ports)
                 return
             time.sleep(0.02)
 
@@ -173,18 +182,9 @@ def stop_at_clock(out: Path, at_ns: int, seconds: float, ports: dict | None = No
             line = w.stdout.readline()  # blocks until the clock is reached or it exits
             if line.strip():
                 seen = json.loads(line)
-                os.kill(pid, signal.SIGSTOP)
                 got.update(stopped_pid=pid, stopped_at_ns=seen["reached_ns"])
                 got["first_ns"] = seen["first_ns"]
-                try:
-                    if ports is not None:
-                        ports["before"] = listening_ports(pid)
-                    time.sleep(seconds)
-                    if ports is not None:
-                        found = shm.inodes(ports["before"])
-                        ports["after"] = {b: found.get(b) for b in ports["before"]}
-                finally:
-                    os.kill(pid, signal.SIGCONT)
+                _hold_stopped(pid, seconds, ports)
             got["watch_rc"] = w.wait(timeout=30)
             got["watch_err"] = w.stderr.read()[-2000:]
         finally:
