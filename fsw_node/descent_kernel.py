@@ -55,7 +55,7 @@ ST_ETA, ST_AXIAL_PREV, ST_A_REF, ST_A_REF_SET, ST_PUSH_E, ST_PUSH_N, ST_PUSH_SET
 ) = range(16)  # fmt: skip
 
 
-@njit
+@njit(error_model="numpy")
 def _norm(x: np.ndarray) -> float:
     """edl_core.rotation.norm: sqrt of numpy's x @ x."""
     return math.sqrt(blas.dot(x.shape[0], x, x))
@@ -106,7 +106,7 @@ def _cross(a0, a1, a2, b0, b1, b2, out: np.ndarray) -> None:
     out[2] = a0 * b1 - a1 * b0
 
 
-@njit
+@njit(error_model="numpy")  # a degenerate state divides by zero as numpy does: NaN, no raise
 def enu_in_body(r: np.ndarray, R: np.ndarray, up_body: np.ndarray, E: np.ndarray) -> None:
     """control_model.enu_in_body into E (columns east, north, up, body components)."""
     n_up = _norm(up_body)
@@ -132,7 +132,7 @@ def enu_in_body(r: np.ndarray, R: np.ndarray, up_body: np.ndarray, E: np.ndarray
         E[i, 0], E[i, 1], E[i, 2] = east[i], north[i], up[i]
 
 
-@njit
+@njit(error_model="numpy")
 def descent_cycle(
     cv: bool,
     tip_up: bool,

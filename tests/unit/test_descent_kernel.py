@@ -123,3 +123,21 @@ def test_numpys_sum_and_max_as_the_kernel_writes_them():
         hi, lo = _np_max_min(a)
         assert np.float64(hi).tobytes() == a.max().tobytes(), a
         assert np.float64(lo).tobytes() == a.min().tobytes(), a
+
+
+@premise
+def test_a_degenerate_state_gives_the_numpy_forms_nans_not_an_error():
+    """A navigated position on the spin axis and a zero up vector divide by zero in the
+    ENU frame: the numpy form gets NaNs (and warnings), and so must the kernel, which
+    divides as numpy does, not as Python (ZeroDivisionError)."""
+    ker, ref = DescentControl(PARAMS), DescentControl(PARAMS)
+    for r, up in (([0.0, 0.0, 3.39e6], [-1.0, 0.0, 0.0]), ([3.39e6, 0.0, 0.0], [0.0, 0.0, 0.0])):
+        nav = NavState(
+            t=0.0, r_mci=np.array(r), w_body=np.zeros(3), f_body=np.zeros(3), altitude=500.0,
+            v_enu=np.array([3.0, -2.0, -60.0]), up_body=np.array(up), mass=380.0, valid=True,
+        )  # fmt: skip
+        duty_k, diag_k = ker.update(nav, FswPhase.POWERED_DESCENT, 0.05)
+        with np.errstate(all="ignore"):
+            duty_r, diag_r = ref.update_numpy(nav, FswPhase.POWERED_DESCENT, 0.05)
+        assert np.isnan(diag_r["pointing_error"]) and np.isnan(diag_k["pointing_error"])
+        assert np.array(duty_k).tobytes() == np.array(duty_r).tobytes()
