@@ -138,21 +138,30 @@ def test_a_recorder_stopped_in_the_last_cycles_holds_the_end_of_the_run(drop_inp
     before FINISHED, for the recorder's last messages (sim_node.node); without that wait
     the nodes exit while it is stopped and the messages it had not taken are lost (seen:
     the bag 126 radar measurements short). Every stream whole, the bytes those of the
-    in-process run."""
+    in-process run.
+
+    Which case a run exercises depends on the recorder's lag when it is stopped, and a
+    recorder starved on two busy cores was once already more than 250 cycles behind
+    (a clean clone of 2026-12-18: the sim held once within the run, the bag whole). So
+    the run is flown up to three times until one exercises the end case; every run's bag
+    must be whole and equal to the in-process run's, whichever case it exercised."""
     assert _END_CYCLES < RECORDER_LAG
     clocks = [m.log_time_ns for m in read_messages(drop_inprocess, ["/clock"], decode=False)]
     at_ns = clocks[-_END_CYCLES]
-    out = tmp_path / "bench"
-    got = stop_at_clock(out, at_ns, 3.0)
-    res = run_bench(load_scenario("drop"), 0, out)
-    got["thread"].join(timeout=150)
-    assert got.get("stopped_pid"), f"the recorder was never stopped near the end: {got}"
-    assert got["first_ns"] < at_ns, got  # the watcher saw the run before the stop's stamp
-    assert got["stopped_at_ns"] <= clocks[-1], (got, clocks[-1])
+    for attempt in range(3):
+        out = tmp_path / f"bench{attempt}"
+        got = stop_at_clock(out, at_ns, 3.0)
+        res = run_bench(load_scenario("drop"), 0, out)
+        got["thread"].join(timeout=150)
+        assert got.get("stopped_pid"), f"the recorder was never stopped near the end: {got}"
+        assert got["first_ns"] < at_ns, got  # the watcher saw the run before the stop's stamp
+        assert got["stopped_at_ns"] <= clocks[-1], (got, clocks[-1])
+        assert _missing(out, int(res["cycles"])) == {}
+        assert first_difference(out, drop_inprocess, TOPICS) is None
+        if res["recorder_holds"] == 0:
+            break  # the end case; a hold within the run: the recorder lagged, fly again
     assert res["recorder_holds"] == 0, res  # no hold within the run: the stop came late
     assert res["recorder_end_wait_s"] > 1.0, res  # the end held for the stopped recorder
-    assert _missing(out, int(res["cycles"])) == {}
-    assert first_difference(out, drop_inprocess, TOPICS) is None
 
 
 def _copy(src: Path, dst: Path, skip=lambda m: False) -> Path:
