@@ -46,6 +46,12 @@ def _cache_dir() -> str:
     return str(_ROOT / "build" / "numba-cache" / h.hexdigest()[:16])
 
 
+def cache_dir() -> str:
+    """The folder numba caches the kernels in: NUMBA_CACHE_DIR if set, else
+    build/numba-cache/<key of the compiled modules' sources>."""
+    return os.environ.get("NUMBA_CACHE_DIR") or _cache_dir()
+
+
 if _DISABLED:
 
     def njit(*args, **kwargs):

@@ -2,6 +2,8 @@
 # Bring <repo>/.venv up to date, idempotently:
 #   1. venv          create it with python3 if absent (or broken)
 #   2. requirements  pip install -r requirements.txt -r requirements-build.txt (when they changed)
+#   2b. kernels     compile the cores' numba kernels into build/numba-cache/<key> (in the
+#                    background, beside steps 3-4; when the compiled modules changed)
 #   3. msgs          build + install the interface packages with plain CMake (when their source
 #                    or the requirements changed): the vendored msgs_vendor/tf2_msgs (build dir
 #                    build/msgs-tf2_msgs), then edl_msgs from msgs/ (build dir build/msgs)
@@ -36,6 +38,9 @@ elapsed() { # seconds since $1 (ns), one decimal
 on_error() {
     local rc=$?
     trap - ERR
+    if [[ -n "${KERNELS_PID:-}" ]]; then # a failed step: the background compile stops too
+        kill "$KERNELS_PID" 2>/dev/null || true
+    fi
     {
         printf '[setup] FAILED in step "%s" (exit %s) after %ss\n' "$STEP" "$rc" "$(elapsed "$T0")"
         if [[ -n "$LOG" && -s "$LOG" ]]; then
@@ -119,6 +124,33 @@ else
     run "$VPY" -m pip check
     stamp_set requirements "$REQ_HASH"
     say "requirements: installed in $(elapsed "$t")s"
+fi
+
+# ---------------------------------------------------------------- 2b. kernels
+# The cores' numba kernels compiled into their cache (edl_bench.precompile; about 2 min of
+# one core on a fresh clone), in the background beside the interface build and waited for
+# at the end: the tests' workers and the bench's nodes then load them, instead of each
+# compiling the same ones side by side. Stamped with the cache's folder, whose name is the
+# key of the compiled modules' sources (edl_core.jit): an edit there compiles again.
+begin kernels
+KERNELS_PID=""
+KERNELS_KEY="$(cd "$ROOT" && "$VPY" -m edl_bench.precompile --key)"
+if [[ -z "$KERNELS_KEY" ]]; then
+    say "kernels: compiling is off (EDL_NO_JIT or NUMBA_DISABLE_JIT); nothing to cache"
+elif [[ "${SETUP_FORCE:-0}" != 1 ]] && stamp_ok kernels "$KERNELS_KEY" && [[ -d "$KERNELS_KEY" ]]; then
+    say "kernels: up to date"
+else
+    work
+    KERNELS_LOG="$LOG"
+    say "kernels: compiling in the background (log: build/setup-logs/kernels.log)"
+    KERNELS_T=$(date +%s%N)
+    rm -f "$STAMPS/kernels"
+    (
+        trap - ERR
+        cd "$ROOT"
+        exec "$VPY" -m edl_bench.precompile
+    ) >>"$LOG" 2>&1 &
+    KERNELS_PID=$!
 fi
 
 # ---------------------------------------------------------------- 3. msgs
@@ -227,6 +259,15 @@ else
         --no-deps --no-build-isolation -e .
     stamp_set project "$PROJ_HASH"
     say "project: installed in $(elapsed "$t")s"
+fi
+
+if [[ -n "$KERNELS_PID" ]]; then
+    STEP="kernels"
+    LOG="$KERNELS_LOG"
+    wait "$KERNELS_PID"
+    KERNELS_PID=""
+    stamp_set kernels "$KERNELS_KEY"
+    say "kernels: compiled in $(elapsed "$KERNELS_T")s ($(tail -n 1 "$LOG"))"
 fi
 
 STEP="done"
