@@ -9,13 +9,14 @@ node processes start side by side on a fresh clone, so each compiles the same ke
 the same time; a clean clone's test tier measured 11 min 18 s cold against 9 min 14 s
 on a warm cache (this 2-core host).
 
-`python -m edl_bench.precompile` flies the runs whose kernels the runs, the bench's nodes
-and the tests call (the nominal, the drop and the scripted EDL, in process and
-unrecorded; the truth snapshot is built every cycle, as a recorded run builds it) and
-leaves the cache warm. scripts/setup.sh runs it beside the interface build, stamped with
-the cache's key: an edit to a compiled module gives a new key and compiles again. Its
-output is the cache folder, the time taken and the number of cached kernels. It imports
-no ROS package (set-up runs it before edl_msgs is built).
+`python -m edl_bench.precompile` leaves the cache warm with what the runs, the bench's
+nodes and the tests call: it flies the scripted EDL, the nominal and the drop in process,
+unrecorded, the truth snapshot built every cycle as a recorded run builds it, and calls
+the two kernels a run reaches outside its loop (a recorded run's hand-over to its writer
+process, the right-hand side from Python). A few kernels only tests call directly compile
+there. scripts/setup.sh runs it in the background, stamped with the cache's key: an edit to
+a compiled module gives a new key and compiles again. It imports no ROS package (set-up
+starts it before the ROS wheels are installed).
 """
 
 from __future__ import annotations
@@ -54,6 +55,26 @@ def _fly(name: str) -> int:
         sim.advance()
 
 
+def _side_paths() -> str:
+    """The kernels a run reaches outside its loop: a recorded run's hand-over of each
+    cycle's state to its writer process (sim_node.model.pack_cycle, edl_bench.bagproc) and
+    the right-hand side called from Python (sim_node.dynamics.rhs: the modal analyses)."""
+    import numpy as np
+
+    from edl_bench import cores
+    from edl_bench.scenario import load_scenario
+    from sim_node import dynamics
+    from sim_node.model import pack_cycle
+
+    sim = cores.make_sim(load_scenario("drop"), 0)
+    m = sim.model
+    n = sim.y.shape[0] + m.ib.shape[0] + sim.diag_l.size + 2 * m.fb.shape[0]
+    pack_cycle(sim.y, m.ib, sim.diag_l, m.fb, m.fb.copy(), np.empty(n, dtype=np.int64))
+    dy = np.empty_like(sim.y)
+    dynamics.rhs(sim.t, sim.y, m, dy, sim.diag_b.copy(), sim.diag_l.copy())
+    return "the recorder's hand-over, the right-hand side from Python"
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m edl_bench.precompile", description=__doc__)
     ap.add_argument(
@@ -78,6 +99,7 @@ def main(argv: list[str] | None = None) -> int:
         t = time.perf_counter()
         n = _fly(name)
         print(f"{name}: {n} cycles in {time.perf_counter() - t:.1f} s", flush=True)
+    print(_side_paths(), flush=True)
     kernels = len(list(folder.rglob("*.nbi")))
     print(f"{kernels} kernels cached in {folder} in {time.perf_counter() - t0:.1f} s")
     return 0

@@ -2,8 +2,9 @@
 # Bring <repo>/.venv up to date, idempotently:
 #   1. venv          create it with python3 if absent (or broken)
 #   2. requirements  pip install -r requirements.txt -r requirements-build.txt (when they changed)
-#   2b. kernels     compile the cores' numba kernels into build/numba-cache/<key> (in the
-#                    background, beside steps 3-4; when the compiled modules changed)
+#   2b. kernels      compile the cores' numba kernels into build/numba-cache/<key> (in the
+#                    background from the moment their five dependencies are in, beside the
+#                    rest; when the compiled modules changed)
 #   3. msgs          build + install the interface packages with plain CMake (when their source
 #                    or the requirements changed): the vendored msgs_vendor/tf2_msgs (build dir
 #                    build/msgs-tf2_msgs), then edl_msgs from msgs/ (build dir build/msgs)
@@ -109,6 +110,43 @@ else
     say "venv: created with $("$VPY" -c 'import sys; print(sys.version.split()[0])') in $(elapsed "$t")s"
 fi
 
+# ---------------------------------------------------------------- 2b. kernels
+# The cores' numba kernels compiled into their cache (edl_bench.precompile; about 2 min of
+# one core on a fresh clone), in the background and waited for at the end: the tests'
+# workers and the bench's nodes then load them, instead of each compiling the same ones
+# side by side. It needs only KERNEL_DEPS, so a fresh venv installs those first and starts
+# it there, beside the rest of the requirements and the interface build. Stamped with the
+# cache's folder, whose name is the key of the compiled modules' sources (edl_core.jit):
+# an edit there compiles again.
+KERNEL_DEPS=(numpy scipy numba llvmlite pyyaml)
+KERNELS_PID=""
+KERNELS_STARTED=0
+start_kernels() {
+    local step="$STEP" log="$LOG"
+    KERNELS_STARTED=1
+    begin kernels
+    KERNELS_KEY="$(cd "$ROOT" && "$VPY" -m edl_bench.precompile --key)"
+    if [[ -z "$KERNELS_KEY" ]]; then
+        say "kernels: compiling is off (EDL_NO_JIT or NUMBA_DISABLE_JIT); nothing to cache"
+    elif [[ "${SETUP_FORCE:-0}" != 1 ]] && stamp_ok kernels "$KERNELS_KEY" && [[ -d "$KERNELS_KEY" ]]; then
+        say "kernels: up to date"
+    else
+        work
+        KERNELS_LOG="$LOG"
+        say "kernels: compiling in the background (log: build/setup-logs/kernels.log)"
+        KERNELS_T=$(date +%s%N)
+        rm -f "$STAMPS/kernels"
+        (
+            trap - ERR
+            cd "$ROOT"
+            exec "$VPY" -m edl_bench.precompile
+        ) >>"$LOG" 2>&1 &
+        KERNELS_PID=$!
+    fi
+    STEP="$step"
+    LOG="$log"
+}
+
 # ---------------------------------------------------------------- 2. requirements
 begin requirements
 REQ_HASH="$(hash_files requirements.txt requirements-build.txt)-r$RECIPE_REQ"
@@ -119,38 +157,25 @@ else
     say "requirements: installing (pip; log: build/setup-logs/requirements.log)"
     t=$(date +%s%N)
     rm -f "$STAMPS/requirements"
+    # the compile's own dependencies first, at their pins, and the compile started on them
+    pins=()
+    for dep in "${KERNEL_DEPS[@]}"; do
+        pins+=("$(grep -ihE "^${dep}==" requirements.txt requirements-build.txt | head -n 1)")
+        if [[ -z "${pins[-1]}" ]]; then
+            echo "[setup] FAILED in step \"requirements\": no '$dep==' pin in requirements*.txt (the kernels' compile needs it)" >&2
+            exit 1
+        fi
+    done
+    run "$VPY" -m pip install --no-input --disable-pip-version-check "${pins[@]}"
+    start_kernels
     run "$VPY" -m pip install --no-input --disable-pip-version-check \
         -r requirements.txt -r requirements-build.txt
     run "$VPY" -m pip check
     stamp_set requirements "$REQ_HASH"
     say "requirements: installed in $(elapsed "$t")s"
 fi
-
-# ---------------------------------------------------------------- 2b. kernels
-# The cores' numba kernels compiled into their cache (edl_bench.precompile; about 2 min of
-# one core on a fresh clone), in the background beside the interface build and waited for
-# at the end: the tests' workers and the bench's nodes then load them, instead of each
-# compiling the same ones side by side. Stamped with the cache's folder, whose name is the
-# key of the compiled modules' sources (edl_core.jit): an edit there compiles again.
-begin kernels
-KERNELS_PID=""
-KERNELS_KEY="$(cd "$ROOT" && "$VPY" -m edl_bench.precompile --key)"
-if [[ -z "$KERNELS_KEY" ]]; then
-    say "kernels: compiling is off (EDL_NO_JIT or NUMBA_DISABLE_JIT); nothing to cache"
-elif [[ "${SETUP_FORCE:-0}" != 1 ]] && stamp_ok kernels "$KERNELS_KEY" && [[ -d "$KERNELS_KEY" ]]; then
-    say "kernels: up to date"
-else
-    work
-    KERNELS_LOG="$LOG"
-    say "kernels: compiling in the background (log: build/setup-logs/kernels.log)"
-    KERNELS_T=$(date +%s%N)
-    rm -f "$STAMPS/kernels"
-    (
-        trap - ERR
-        cd "$ROOT"
-        exec "$VPY" -m edl_bench.precompile
-    ) >>"$LOG" 2>&1 &
-    KERNELS_PID=$!
+if [[ "$KERNELS_STARTED" != 1 ]]; then
+    start_kernels
 fi
 
 # ---------------------------------------------------------------- 3. msgs
