@@ -157,7 +157,9 @@ else
     say "requirements: installing (pip; log: build/setup-logs/requirements.log)"
     t=$(date +%s%N)
     rm -f "$STAMPS/requirements"
-    # the compile's own dependencies first, at their pins, and the compile started on them
+    # --no-compile: no .pyc written for every module of every wheel at install (25 s of the
+    # 63 s here); Python writes them for the modules it imports, at their first import.
+    # The compile's own dependencies first, at their pins, and the compile started on them.
     pins=()
     for dep in "${KERNEL_DEPS[@]}"; do
         pins+=("$(grep -ihE "^${dep}==" requirements.txt requirements-build.txt | head -n 1)")
@@ -166,9 +168,9 @@ else
             exit 1
         fi
     done
-    run "$VPY" -m pip install --no-input --disable-pip-version-check "${pins[@]}"
+    run "$VPY" -m pip install --no-input --disable-pip-version-check --no-compile "${pins[@]}"
     start_kernels
-    run "$VPY" -m pip install --no-input --disable-pip-version-check \
+    run "$VPY" -m pip install --no-input --disable-pip-version-check --no-compile \
         -r requirements.txt -r requirements-build.txt
     run "$VPY" -m pip check
     stamp_set requirements "$REQ_HASH"
@@ -280,7 +282,7 @@ else
     say "project: pip install -e . (log: build/setup-logs/project.log)"
     t=$(date +%s%N)
     rm -f "$STAMPS/project"
-    run "$VPY" -m pip install --no-input --disable-pip-version-check \
+    run "$VPY" -m pip install --no-input --disable-pip-version-check --no-compile \
         --no-deps --no-build-isolation -e .
     stamp_set project "$PROJ_HASH"
     say "project: installed in $(elapsed "$t")s"
