@@ -66,3 +66,28 @@ def sockets(out: Path) -> SocketLog:
 
 def summary(out: Path) -> dict:
     return json.loads((out / "summary.json").read_text())
+
+
+def call_service(node, srv_type, name: str, request, timeout: float = 20.0, every: float = 3.0):
+    """The answer of service `name` to `request` (an idempotent one), asked from `node`.
+
+    `wait_for_service` says the server's request reader has matched; its response writer
+    may not yet have matched this client's response reader, and a response sent before it
+    has is dropped (Fast DDS waits 100 ms for the match, then gives up: ros2/rmw_fastrtps
+    issue 842). On a loaded machine that happened here (a GetParameters never answered in
+    20 s). So the request is sent again every `every` seconds until one is answered or
+    `timeout` has passed; the first answer is returned."""
+    import rclpy
+
+    cli = node.create_client(srv_type, name)
+    assert cli.wait_for_service(timeout_sec=timeout), f"no service {name} in {timeout} s"
+    deadline, futs = time.monotonic() + timeout, []
+    while time.monotonic() < deadline:
+        futs.append(cli.call_async(request))
+        until = min(deadline, time.monotonic() + every)
+        while time.monotonic() < until:
+            rclpy.spin_once(node, timeout_sec=0.05)
+            done = [f for f in futs if f.done()]
+            if done:
+                return done[0].result()
+    raise AssertionError(f"{name} did not answer {len(futs)} requests in {timeout} s")

@@ -13,6 +13,7 @@ import time
 from pathlib import Path
 
 import pytest
+from _bench import call_service
 
 from edl_bench.scenario import load_scenario
 
@@ -20,14 +21,7 @@ BIN = Path(sys.executable).parent
 
 
 def _call(node, srv_type, name, request, timeout=20.0):
-    import rclpy
-
-    cli = node.create_client(srv_type, name)
-    assert cli.wait_for_service(timeout_sec=timeout), f"no service {name}"
-    fut = cli.call_async(request)
-    rclpy.spin_until_future_complete(node, fut, timeout_sec=timeout)
-    assert fut.done(), f"{name} did not answer"
-    return fut.result()
+    return call_service(node, srv_type, name, request, timeout)
 
 
 def test_a_node_declares_described_read_only_parameters(dds_domain):

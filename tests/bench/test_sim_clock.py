@@ -21,6 +21,7 @@ import time
 from pathlib import Path
 
 import pytest
+from _bench import call_service
 
 from edl_bench.scenario import load_scenario
 
@@ -97,11 +98,9 @@ def test_radar_node_on_sim_time_holds_no_clock_subscription(dds_domain):
     rclpy.init()
     node = rclpy.create_node("clock_probe")
     try:
-        cli = node.create_client(GetParameters, "/edl/radar_node/get_parameters")
-        assert cli.wait_for_service(timeout_sec=30.0), "radar_node did not come up"
-        fut = cli.call_async(GetParameters.Request(names=["use_sim_time"]))
-        rclpy.spin_until_future_complete(node, fut, timeout_sec=20.0)
-        assert fut.done() and fut.result().values[0].bool_value is True
+        req = GetParameters.Request(names=["use_sim_time"])
+        got = call_service(node, GetParameters, "/edl/radar_node/get_parameters", req, 30.0)
+        assert got.values[0].bool_value is True
         # discovery has carried its subscriptions here once its sim/status one is seen
         deadline, seen = time.monotonic() + 30.0, set()
         while "radar_node" not in seen and time.monotonic() < deadline:
