@@ -116,8 +116,9 @@ fi
 # workers and the bench's nodes then load them, instead of each compiling the same ones
 # side by side. It needs only KERNEL_DEPS, so a fresh venv installs those first and starts
 # it there, beside the rest of the requirements and the interface build. Stamped with the
-# cache's folder, whose name is the key of the compiled modules' sources (edl_core.jit):
-# an edit there compiles again.
+# cache's folder, whose name is the key of the compiled modules' sources (edl_core.jit),
+# and with the requirements' hash: an edit there, or new pins, compile again. (Called
+# inside step 2, once REQ_HASH is known.)
 KERNEL_DEPS=(numpy scipy numba llvmlite pyyaml)
 KERNELS_PID=""
 KERNELS_STARTED=0
@@ -126,9 +127,11 @@ start_kernels() {
     KERNELS_STARTED=1
     begin kernels
     KERNELS_KEY="$(cd "$ROOT" && "$VPY" -m edl_bench.precompile --key)"
+    # the stamp: the cache folder and the pins (new numba or numpy pins compile again)
+    local want="$KERNELS_KEY-$REQ_HASH"
     if [[ -z "$KERNELS_KEY" ]]; then
         say "kernels: compiling is off (EDL_NO_JIT or NUMBA_DISABLE_JIT); nothing to cache"
-    elif [[ "${SETUP_FORCE:-0}" != 1 ]] && stamp_ok kernels "$KERNELS_KEY" && [[ -d "$KERNELS_KEY" ]]; then
+    elif [[ "${SETUP_FORCE:-0}" != 1 ]] && stamp_ok kernels "$want" && [[ -d "$KERNELS_KEY" ]]; then
         say "kernels: up to date"
     else
         work
@@ -142,6 +145,7 @@ start_kernels() {
             exec "$VPY" -m edl_bench.precompile
         ) >>"$LOG" 2>&1 &
         KERNELS_PID=$!
+        KERNELS_STAMP="$want"
     fi
     STEP="$step"
     LOG="$log"
@@ -293,7 +297,7 @@ if [[ -n "$KERNELS_PID" ]]; then
     LOG="$KERNELS_LOG"
     wait "$KERNELS_PID"
     KERNELS_PID=""
-    stamp_set kernels "$KERNELS_KEY"
+    stamp_set kernels "$KERNELS_STAMP"
     say "kernels: compiled in $(elapsed "$KERNELS_T")s ($(tail -n 1 "$LOG"))"
 fi
 
