@@ -13,15 +13,11 @@ import time
 from pathlib import Path
 
 import pytest
-from _bench import call_service
+from _bench import call_service as _call
 
 from edl_bench.scenario import load_scenario
 
 BIN = Path(sys.executable).parent
-
-
-def _call(node, srv_type, name, request, timeout=20.0):
-    return call_service(node, srv_type, name, request, timeout)
 
 
 def test_a_node_declares_described_read_only_parameters(dds_domain):
