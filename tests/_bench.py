@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import fcntl
 import json
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -29,7 +31,36 @@ def run_scenario(tmp_path_factory, scenario: str, mode: str, *more: str) -> Path
     """`edl run` into a fresh directory (with the options `more`); returns it (bag +
     summary.json + logs/). On the bench, the sockets of its processes are sampled from
     /proc while it runs and saved beside it (`sockets(out)`)."""
-    out = tmp_path_factory.mktemp(f"{scenario}_{mode}") / "run"
+    return _run_into(tmp_path_factory.mktemp(f"{scenario}_{mode}"), scenario, mode, *more)
+
+
+def shared_scenario(tmp_path_factory, key: str, scenario: str, mode: str, *more: str) -> Path:
+    """run_scenario, flown once for all of a session's pytest-xdist workers: the first
+    worker to ask flies it into the session's shared directory (beside the workers' own
+    base directories) under a file lock, the others wait on the lock and get the same
+    directory. A flight that failed leaves no mark of success, so the next worker to ask
+    flies it again (and fails in its own tests too). Without xdist: run_scenario.
+
+    Only for the session fixtures whose users read their directory and never write into
+    it (a test that makes a report copies the bag first)."""
+    if not os.environ.get("PYTEST_XDIST_WORKER"):
+        return run_scenario(tmp_path_factory, scenario, mode, *more)
+    root = tmp_path_factory.getbasetemp().parent / "shared"
+    root.mkdir(exist_ok=True)
+    parent, done = root / key, root / f"{key}.done"
+    with open(root / f"{key}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes
+        if done.exists():
+            return parent / "run"
+        shutil.rmtree(parent, ignore_errors=True)  # a failed flight's remains
+        parent.mkdir()
+        out = _run_into(parent, scenario, mode, *more)
+        done.write_text(os.environ["PYTEST_XDIST_WORKER"])
+        return out
+
+
+def _run_into(parent: Path, scenario: str, mode: str, *more: str) -> Path:
+    out = parent / "run"
     args = ["run", "--scenario", scenario, "--mode", mode, "--out", str(out), "--no-report"]
     args += list(more)
     if mode != "bench":

@@ -17,7 +17,10 @@ summary.json + logs/): `drop_bench` / `drop_inprocess` / `drop_inprocess_again` 
 paper's first verification case, on the bench as real processes over DDS, and twice in one
 process), `scripted_inprocess` (the truth flown by the scripted timeline),
 `nominal_inprocess` / `nominal_bench` (the closed-loop nominal EDL; the in-process one also
-writes checkpoints at mortar fire and radar lock)."""
+writes checkpoints at mortar fire and radar lock). Under pytest-xdist all but
+`drop_inprocess_again` are flown once for both workers (_bench.shared_scenario: the first
+to ask flies it, the other waits for it); before, each worker flew its own (in one run:
+the drop on the bench and in process, the nominal and the scripted truth, each twice)."""
 
 from __future__ import annotations
 
@@ -27,7 +30,7 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _bench import run_scenario  # noqa: E402
+from _bench import run_scenario, shared_scenario  # noqa: E402
 
 TIERS = ("unit", "integration", "bench", "acceptance")
 
@@ -41,12 +44,12 @@ def pytest_collection_modifyitems(config, items):
 
 @pytest.fixture(scope="session")
 def drop_bench(tmp_path_factory) -> Path:
-    return run_scenario(tmp_path_factory, "drop", "bench")
+    return shared_scenario(tmp_path_factory, "drop_bench", "drop", "bench")
 
 
 @pytest.fixture(scope="session")
 def drop_inprocess(tmp_path_factory) -> Path:
-    return run_scenario(tmp_path_factory, "drop", "inprocess")
+    return shared_scenario(tmp_path_factory, "drop_inprocess", "drop", "inprocess")
 
 
 @pytest.fixture(scope="session")
@@ -57,7 +60,7 @@ def drop_inprocess_again(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="session")
 def scripted_inprocess(tmp_path_factory) -> Path:
-    return run_scenario(tmp_path_factory, "scripted", "inprocess")
+    return shared_scenario(tmp_path_factory, "scripted_inprocess", "scripted", "inprocess")
 
 
 @pytest.fixture(scope="session")
@@ -65,14 +68,19 @@ def nominal_inprocess(tmp_path_factory) -> Path:
     """Also writes checkpoints at mortar fire and after the radar's lock (checkpoints leave
     a run unchanged: tests/integration/test_checkpoint.py), for the tail tests and the
     flight computer's warm restart."""
-    return run_scenario(
-        tmp_path_factory, "nominal", "inprocess", "--checkpoint-at", "mortar_fire,radar_lock"
+    return shared_scenario(
+        tmp_path_factory,
+        "nominal_inprocess",
+        "nominal",
+        "inprocess",
+        "--checkpoint-at",
+        "mortar_fire,radar_lock",
     )
 
 
 @pytest.fixture(scope="session")
 def nominal_bench(tmp_path_factory) -> Path:
-    return run_scenario(tmp_path_factory, "nominal", "bench")
+    return shared_scenario(tmp_path_factory, "nominal_bench", "nominal", "bench")
 
 
 # the DDS environment a bench process gets (edl_bench.harness.bench_env) that a probe node
