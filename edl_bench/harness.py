@@ -230,6 +230,8 @@ class Harness:
         # replaced under its name, as Fast DDS does when it takes the listener for dead
         # (edl_bench.dds, RECORDER_PORT_HEALTH_CHECK_MS); said in the run's errors
         self.port_renewals: list[str] = []
+        # the same, as (process, port, time.monotonic() of the look that saw it)
+        self.port_renewed: list[tuple[str, str, float]] = []
         shm.remove_stale(shm.domain_files(self.domain_id))  # a crashed lessee's ports
 
     def __enter__(self) -> Harness:
@@ -349,6 +351,7 @@ class Harness:
             for base, ino in sorted(inodes.items()):
                 if base in last and last[base] != ino:
                     self.port_renewals.append(f"{name}: {base} made anew at {now - self._t0:.1f} s")
+                    self.port_renewed.append((name, base, now))
             self._ports[p.pid] = {**last, **inodes}
 
     def tails(self, names: Iterable[str], n: int = 6) -> str:

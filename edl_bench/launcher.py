@@ -221,6 +221,7 @@ def run_bench(
     res["cpu_s"] = {name: p.cpu_s for name, p in h.procs.items()}
     # live processes' shared-memory ports Fast DDS made anew (edl_bench.harness)
     res["dds_port_renewals"] = list(h.port_renewals)
+    res["dds_port_renewed"] = [list(r) for r in h.port_renewed]  # (process, port, monotonic)
     if pacing[0] != "realtime":
         check_recording(out, bench_nodes(spec), res.get("published"))
     return res

@@ -39,10 +39,41 @@ def listening_ports(pid: int) -> dict[str, int | None]:
     return {b: found.get(b) for b in bases}
 
 
-def _hold_stopped(pid: int, seconds: float, ports: dict | None) -> None:
+# [s] after a stop's end, within which another process's port made anew is still the
+# stop's doing: the others' 1 s port health check, then the harness's look once a second
+# (edl_bench.harness.Harness.sample_shm), with half a second to spare.
+RENEWAL_GRACE_S = 2.5
+
+
+def renewals_not_of_a_stop(renewed: list, windows: list) -> list:
+    """Of the ports a bench run's harness saw made anew (its result's `dds_port_renewed`:
+    process, port, time.monotonic()), those the recorder's stops do not account for: any
+    of the recorder's own (its 10 s check must hold through them), and any other
+    process's seen outside every stop (`windows`: (start, end) in time.monotonic(),
+    RENEWAL_GRACE_S added to each end).
+
+    Why another process's port may be made anew while the recorder is stopped: SIGSTOP
+    stops it wherever it is, also while it holds the lock of a port it writes into (a
+    reliable reader writes its acknowledgements into the writer's port, the sim's
+    among them). That port's listener then cannot take the lock to say it lives, and the
+    other processes' 1 s check takes it for dead. Seen once (sim_node's port, 11.4 s into
+    a run whose stop began about 7 s in, on a clean clone's loaded run), the run whole and
+    its bytes the in-process run's; not caught in the act."""
+    out = []
+    for name, port, t in renewed:
+        if name == "recorder" or not any(a <= t <= b + RENEWAL_GRACE_S for a, b in windows):
+            out.append((name, port, t))
+    return out
+
+
+def _hold_stopped(
+    pid: int, seconds: float, ports: dict | None, windows: list | None = None
+) -> None:
     """Stop process `pid` (SIGSTOP) for `seconds`, then let it go on, whatever fails
     meanwhile; `ports`, if given, gets its listening ports as it was stopped ("before")
-    and as it goes on ("after"), each with its file's inode (listening_ports)."""
+    and as it goes on ("after"), each with its file's inode (listening_ports); `windows`,
+    if given, gets the stop's (start, end) in time.monotonic()."""
+    t0 = time.monotonic()
     os.kill(pid, signal.SIGSTOP)
     try:
         if ports is not None:
@@ -53,6 +84,8 @@ def _hold_stopped(pid: int, seconds: float, ports: dict | None) -> None:
             ports["after"] = {b: found.get(b) for b in ports["before"]}
     finally:
         os.kill(pid, signal.SIGCONT)
+        if windows is not None:
+            windows.append((t0, time.monotonic()))
 
 
 def stop_once_recording(
@@ -81,12 +114,18 @@ def stop_once_recording(
 
 
 def stop_repeatedly(
-    out: Path, seconds: float, between: float, times: int, min_bytes: int = 20_000
+    out: Path,
+    seconds: float,
+    between: float,
+    times: int,
+    min_bytes: int = 20_000,
+    windows: list | None = None,
 ) -> list[int]:
     """In a thread: once the recorder writing to `out` has written `min_bytes`, stop it for
     `seconds`, let it run for `between`, `times` times over (a recorder starved again and
-    again, as on a loaded machine). Returns the list the pid is appended to at each stop.
-    It gives up once the recorder is gone, and never leaves it stopped."""
+    again, as on a loaded machine). Returns the list the pid is appended to at each stop;
+    `windows`, if given, gets each stop's (start, end) in time.monotonic(). It gives up
+    once the recorder is gone, and never leaves it stopped."""
     stopped: list[int] = []
 
     def run() -> None:
@@ -100,6 +139,7 @@ def stop_repeatedly(
             else:
                 time.sleep(0.02)
         for _ in range(times if pid else 0):
+            t0 = time.monotonic()
             try:
                 os.kill(pid, signal.SIGSTOP)
             except ProcessLookupError:
@@ -110,6 +150,9 @@ def stop_repeatedly(
                 os.kill(pid, signal.SIGCONT)
             except ProcessLookupError:
                 return
+            finally:
+                if windows is not None:
+                    windows.append((t0, time.monotonic()))
             time.sleep(between)
 
     threading.Thread(target=run, daemon=True).start()
@@ -156,10 +199,11 @@ def stop_at_clock(out: Path, at_ns: int, seconds: float, ports: dict | None = No
 
     Returns a dict filled as it goes: `stopped_pid`, `stopped_at_ns` (the newest clock the
     watcher had seen), `first_ns` (the first it saw), the watcher's `watch_rc` and
-    `watch_err`, an `error` raised in the thread, and `thread` (to join). `ports`, if given,
-    gets the recorder's listening ports as it was stopped ("before") and as it goes on
-    ("after"), each with its file's inode (listening_ports)."""
-    got: dict = {}
+    `watch_err`, an `error` raised in the thread, `thread` (to join) and `windows` (the
+    stop's (start, end) in time.monotonic(), once it ended). `ports`, if given, gets the
+    recorder's listening ports as it was stopped ("before") and as it goes on ("after"),
+    each with its file's inode (listening_ports)."""
+    got: dict = {"windows": []}
 
     def run() -> None:
         deadline = time.monotonic() + 120.0
@@ -184,7 +228,7 @@ def stop_at_clock(out: Path, at_ns: int, seconds: float, ports: dict | None = No
                 seen = json.loads(line)
                 got.update(stopped_pid=pid, stopped_at_ns=seen["reached_ns"])
                 got["first_ns"] = seen["first_ns"]
-                _hold_stopped(pid, seconds, ports)
+                _hold_stopped(pid, seconds, ports, got["windows"])
             got["watch_rc"] = w.wait(timeout=30)
             got["watch_err"] = w.stderr.read()[-2000:]
         finally:

@@ -272,9 +272,12 @@ def test_the_harness_says_when_a_live_process_s_port_was_made_anew(tmp_path):
             new = shm.SHM_DIR / f"{base}.new"
             new.write_bytes(b"new")  # made while the old one exists: another inode
             os.replace(new, port)
+            before = time.monotonic()
             h.sample_shm()
             assert len(h.port_renewals) == 1, h.port_renewals
             assert h.port_renewals[0].startswith(f"holder: {base} made anew at ")
+            ((name, renewed, seen),) = h.port_renewed
+            assert (name, renewed) == ("holder", base) and before <= seen <= time.monotonic()
             h.sample_shm()  # the same file at the next look: nothing more
             assert len(h.port_renewals) == 1
             os.kill(p.pid, signal.SIGKILL)
