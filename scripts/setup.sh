@@ -9,6 +9,8 @@
 #                    or the requirements changed): the vendored msgs_vendor/tf2_msgs (build dir
 #                    build/msgs-tf2_msgs), then edl_msgs from msgs/ (build dir build/msgs)
 #   4. project       pip install -e . (when pyproject.toml or the set of packages changed)
+#   5. bytecode      byte-compile the venv's modules (when steps 2-4 changed something) and
+#                    the project's (each time; up-to-date files are skipped)
 # Each step keeps a hash stamp in .venv/.edl-stamps/; a run with nothing changed does no work.
 # Full output of each step goes to build/setup-logs/<step>.log; on failure the tail is printed.
 # Env: PYTHON (default python3) = interpreter for a new venv; SETUP_FORCE=1 redoes every step.
@@ -26,6 +28,7 @@ PYTHON="${PYTHON:-python3}"
 RECIPE_REQ=1
 RECIPE_MSGS=1
 RECIPE_PROJECT=1
+RECIPE_BYTECODE=1
 
 T0=$(date +%s%N)
 STEP="start"
@@ -162,7 +165,7 @@ else
     t=$(date +%s%N)
     rm -f "$STAMPS/requirements"
     # --no-compile: no .pyc written for every module of every wheel at install (25 s of the
-    # 63 s here); Python writes them for the modules it imports, at their first import.
+    # 63 s here); step 5 byte-compiles them, on both cores, beside the kernels' compile.
     # The compile's own dependencies first, at their pins, and the compile started on them.
     pins=()
     for dep in "${KERNEL_DEPS[@]}"; do
@@ -290,6 +293,33 @@ else
         --no-deps --no-build-isolation -e .
     stamp_set project "$PROJ_HASH"
     say "project: installed in $(elapsed "$t")s"
+fi
+
+# ---------------------------------------------------------------- 5. bytecode
+# The venv's modules and the project's byte-compiled (.pyc). pip installs with
+# --no-compile (above), and Python writes no .pyc at import where PYTHONDONTWRITEBYTECODE
+# is set (it is on this project's CI host): every process then compiled every module it
+# imported from source, each time. Measured on a clean clone: `import edl_bench.inprocess`
+# 1.6 s against 0.65 s, the in-process drop 4.95 s against 3.26 s. The venv's part is
+# stamped (the requirements, the interface packages, the project install: 13 s of two
+# cores); the project's own packages are checked every time (0.6 s: up-to-date files
+# skipped). It runs beside the kernels' compile.
+begin bytecode
+BYTE_HASH="$({ cat "$STAMPS"/requirements "$STAMPS"/msgs* "$STAMPS"/project 2>/dev/null || true; } | sha256sum | cut -d' ' -f1)-r$RECIPE_BYTECODE"
+SITE="$("$VPY" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
+PROJECT_DIRS=(edl_core edl_ros edl_bench sim_node radar_node fsw_node fault_node tests)
+if [[ "${SETUP_FORCE:-0}" != 1 ]] && stamp_ok bytecode "$BYTE_HASH"; then
+    "$VPY" -m compileall -q -j 0 "${PROJECT_DIRS[@]}" >/dev/null 2>&1 || true
+    say "bytecode: up to date"
+else
+    work
+    t=$(date +%s%N)
+    rm -f "$STAMPS/bytecode"
+    # a third-party file that does not compile (a template, an old test) is that
+    # package's, not an error of the set-up: its failures stay in the log
+    run "$VPY" -m compileall -q -j 0 "$SITE" "${PROJECT_DIRS[@]}" || true
+    stamp_set bytecode "$BYTE_HASH"
+    say "bytecode: compiled in $(elapsed "$t")s"
 fi
 
 if [[ -n "$KERNELS_PID" ]]; then
