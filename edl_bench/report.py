@@ -320,9 +320,12 @@ def timing_section(bag_dir: Path, out: Path) -> list[str]:
     and max, published as it flies): the last of each node as a table, and their history
     against sim time as a plot. Nothing for a lock-step run (no /diagnostics)."""
     from edl_ros import convert
-    from edl_ros.bag import read_messages
+    from edl_ros.bag import read_messages, summary_topics
     from edl_ros.timing import DIAGNOSTICS_TYPE
 
+    listed = summary_topics(bag_dir)  # a lock-step bag: no /diagnostics, no full read
+    if listed is not None and "/diagnostics" not in listed:
+        return []
     hist: dict[str, dict[str, list[tuple[float, float]]]] = {}
     last: dict[str, dict[str, str]] = {}
     t0 = None

@@ -1,6 +1,14 @@
 """rosbag2-compatible MCAP bags: schema text, writer, reader (ROS-free)."""
 
-from .reader import BagMessage, BagReadError, TopicInfo, bag_files, read_messages, topics
+from .reader import (
+    BagMessage,
+    BagReadError,
+    TopicInfo,
+    bag_files,
+    read_messages,
+    summary_topics,
+    topics,
+)
 from .schema import (
     MessageDefinitionError,
     field_types,
@@ -26,6 +34,7 @@ __all__ = [
     "qos_yaml",
     "read_messages",
     "short_type",
+    "summary_topics",
     "topics",
     "type_hash",
 ]

@@ -22,7 +22,15 @@ from mcap.stream_reader import CRCValidationError, StreamReader
 from mcap_ros2.decoder import DecoderFactory
 from zstandard import ZstdError
 
-__all__ = ["BagMessage", "BagReadError", "TopicInfo", "bag_files", "read_messages", "topics"]
+__all__ = [
+    "BagMessage",
+    "BagReadError",
+    "TopicInfo",
+    "bag_files",
+    "read_messages",
+    "summary_topics",
+    "topics",
+]
 
 _MAGIC = b"\x89MCAP0\r\n"
 # what a damaged file raises while being parsed (UnicodeDecodeError is a ValueError; a
@@ -183,6 +191,26 @@ def read_messages(
                 bytes(rec.data),
                 msg,
             )
+
+
+def summary_topics(bag: str | Path) -> set[str] | None:
+    """The topics of the bag's channels as its files' summary sections list them, without
+    reading a message (a finished file's footer points at its summary), or None when a
+    file has no readable summary (unfinished or damaged: only a full read can say)."""
+    from mcap.reader import make_reader
+
+    out: set[str] = set()
+    for path in bag_files(bag):
+        try:
+            _check_complete(path)
+            with open(path, "rb") as f:
+                summary = make_reader(f).get_summary()
+        except (BagReadError, *_DAMAGE):
+            return None
+        if summary is None:
+            return None
+        out.update(ch.topic for ch in summary.channels.values())
+    return out
 
 
 def topics(bag: str | Path, *, tolerant: bool = False) -> dict[str, TopicInfo]:

@@ -20,6 +20,7 @@ from edl_ros.bag import (
     message_definition,
     qos_yaml,
     read_messages,
+    summary_topics,
     topics,
     type_hash,
 )
@@ -324,6 +325,25 @@ def test_corrupt_chunk(tmp_path, compression):
         assert 0 < len(list(read_messages(bad, tolerant=True))) < 240
     with pytest.raises(BagReadError, match="no such"):
         list(read_messages(tmp_path / "nope"))
+
+
+def test_the_summary_lists_a_finished_file_s_topics_and_nothing_of_an_unfinished_one(tmp_path):
+    """summary_topics reads a finished file's summary section (not its messages): the same
+    topics a full read counts; an unfinished or truncated file has none to read (None: the
+    caller must read it through)."""
+    full = _write_sample(tmp_path / "run_s", n=50, chunk_size=4096)
+    assert summary_topics(full) == set(topics(full)) == {
+        "/edl/chatter", "/edl/pose", "/edl/poses", "/edl/imu"
+    }  # fmt: skip
+    assert summary_topics(tmp_path / "run_s") == set(topics(full))  # the bag directory
+    assert summary_topics(_damaged_copy(full, tmp_path / "cut", 0.5)) is None
+    w = BagWriter(tmp_path / "run_u", chunk_size=2048)
+    w.add_topic("/a", "std_msgs/msg/String")
+    for i in range(200):
+        w.write("/a", _cdr("std_msgs/msg/String", data=f"{i:04d}" * 8), T0 + i)
+    assert summary_topics(_damaged_copy(w.path, tmp_path / "snap")) is None
+    w.close()
+    assert summary_topics(w.path) == {"/a"}
 
 
 # -- the project's own messages ----------------------------------------------------------
