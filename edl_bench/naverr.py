@@ -61,6 +61,69 @@ def nav_error(
     }
 
 
+def _dcms(q: np.ndarray) -> np.ndarray:
+    """[n, 3, 3] rotation matrices (body -> reference) of [n, 4] unit quaternions (x, y,
+    z, w): edl_core.rotation.dcm_from_quat, row by row."""
+    x, y, z, w = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    R = np.empty((len(q), 3, 3))
+    R[:, 0, 0] = 1.0 - 2.0 * (y * y + z * z)
+    R[:, 0, 1] = 2.0 * (x * y - z * w)
+    R[:, 0, 2] = 2.0 * (x * z + y * w)
+    R[:, 1, 0] = 2.0 * (x * y + z * w)
+    R[:, 1, 1] = 1.0 - 2.0 * (x * x + z * z)
+    R[:, 1, 2] = 2.0 * (y * z - x * w)
+    R[:, 2, 0] = 2.0 * (x * z - y * w)
+    R[:, 2, 1] = 2.0 * (y * z + x * w)
+    R[:, 2, 2] = 1.0 - 2.0 * (x * x + y * y)
+    return R
+
+
+def nav_errors(
+    navs: list,
+    r_cg: np.ndarray,
+    v_cg: np.ndarray,
+    q: np.ndarray,
+    w: np.ndarray,
+    lever: np.ndarray,
+    omega: float,
+    ground_radius: np.ndarray,
+) -> list[dict]:
+    """nav_error of each of n solutions at once (the truth arrays [n, 3], [n, 4], the
+    levers [n, 3], the ground radii [n]): the same formulas on arrays (tests/unit/
+    test_naverr.py holds them to nav_error's), a thousand times fewer numpy calls."""
+    if not navs:
+        return []
+    R = _dcms(q)
+    r = r_cg + np.einsum("nij,nj->ni", R, lever)
+    v = v_cg + np.einsum("nij,nj->ni", R, np.cross(w, lever))
+    spin = np.array([0.0, 0.0, omega])
+    rn = np.linalg.norm(r, axis=1)
+    up = r / rn[:, None]
+    r_nav = np.array([n.position for n in navs], float)
+    v_nav = np.array([n.velocity for n in navs], float)
+    dv = (v_nav - np.cross(spin, r_nav)) - (v - np.cross(spin, r))
+    dvv = np.einsum("ni,ni->n", dv, up)
+    dR = np.einsum("nij,nkj->nik", _dcms(np.array([n.orientation for n in navs], float)), R)
+    tr = np.trace(dR, axis1=1, axis2=2)
+    att = np.degrees(np.arccos(np.clip(0.5 * (tr - 1.0), -1.0, 1.0)))
+    alt_true = rn - ground_radius
+    pos = np.linalg.norm(r_nav - r, axis=1)
+    hor = np.linalg.norm(dv - dvv[:, None] * up, axis=1)
+    return [
+        {
+            "t": float(n.t),
+            "altitude_true_m": float(alt_true[i]),
+            "position_m": float(pos[i]),
+            "altitude_m": float(n.altitude - alt_true[i]),
+            "vertical_velocity_mps": float(dvv[i]),
+            "horizontal_velocity_mps": float(hor[i]),
+            "attitude_deg": float(att[i]),
+            "altitude_sigma_m": float(n.altitude_sigma),
+        }
+        for i, n in enumerate(navs)
+    ]
+
+
 def imu_station(data: RunData) -> np.ndarray:
     """[m] the IMU in the capsule structural frame, from the bag's /tf_static."""
     tf = data.static_frames.get(Frame.IMU)
@@ -96,21 +159,21 @@ def from_run(data: RunData) -> dict:
     p_imu = imu_station(data)
     omega = rotation_rate(tr)
     row = {int(c): i for i, c in enumerate(tr.cycle)}
-    errors = {}
-    for nav in valid:
-        i = row.get(int(nav.cycle))
-        if i is None or not tr.carrier[i]:
-            continue
-        errors[int(nav.cycle)] = nav_error(
-            nav,
-            tr.r_mci[i],
-            tr.v_mci[i],
-            tr.q_mci[i],
-            tr.w[i],
-            p_imu - tr.cg_station[i],
-            omega,
-            float(np.linalg.norm(tr.r_mci[i]) - tr.agl[i]),
-        )
+    pairs = [(nav, row.get(int(nav.cycle))) for nav in valid]
+    pairs = [(nav, i) for nav, i in pairs if i is not None and tr.carrier[i]]
+    ix = np.array([i for _, i in pairs], dtype=int)
+    navs = [nav for nav, _ in pairs]
+    found = nav_errors(
+        navs,
+        tr.r_mci[ix],
+        tr.v_mci[ix],
+        tr.q_mci[ix],
+        tr.w[ix],
+        p_imu - tr.cg_station[ix],
+        omega,
+        np.linalg.norm(tr.r_mci[ix], axis=1) - tr.agl[ix],
+    )
+    errors = {int(nav.cycle): e for nav, e in zip(navs, found, strict=True)}
     return {"cycles": sorted(errors), "errors": errors, "events": events}
 
 
