@@ -298,7 +298,7 @@ fi
 # ---------------------------------------------------------------- 5. bytecode
 # The venv's modules and the project's byte-compiled (.pyc). pip installs with
 # --no-compile (above), and Python writes no .pyc at import where PYTHONDONTWRITEBYTECODE
-# is set (it is on this project's CI host): every process then compiled every module it
+# is set (this machine sets it): every process then compiled every module it
 # imported from source, each time. Measured on a clean clone: `import edl_bench.inprocess`
 # 1.6 s against 0.65 s, the in-process drop 4.95 s against 3.26 s. The venv's part is
 # stamped (the requirements, the interface packages, the project install: 13 s of two
@@ -306,7 +306,8 @@ fi
 # skipped). It runs beside the kernels' compile.
 begin bytecode
 BYTE_HASH="$({ cat "$STAMPS"/requirements "$STAMPS"/msgs* "$STAMPS"/project 2>/dev/null || true; } | sha256sum | cut -d' ' -f1)-r$RECIPE_BYTECODE"
-SITE="$("$VPY" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
+# the venv's one or two module folders (purelib, and platlib where it differs)
+mapfile -t SITE < <("$VPY" -c 'import sysconfig; p = sysconfig.get_paths(); print(*dict.fromkeys((p["purelib"], p["platlib"])), sep="\n")')
 PROJECT_DIRS=(edl_core edl_ros edl_bench sim_node radar_node fsw_node fault_node tests)
 if [[ "${SETUP_FORCE:-0}" != 1 ]] && stamp_ok bytecode "$BYTE_HASH"; then
     "$VPY" -m compileall -q -j 0 "${PROJECT_DIRS[@]}" >/dev/null 2>&1 || true
@@ -317,7 +318,7 @@ else
     rm -f "$STAMPS/bytecode"
     # a third-party file that does not compile (a template, an old test) is that
     # package's, not an error of the set-up: its failures stay in the log
-    run "$VPY" -m compileall -q -j 0 "$SITE" "${PROJECT_DIRS[@]}" || true
+    run "$VPY" -m compileall -q -j 0 "${SITE[@]}" "${PROJECT_DIRS[@]}" || true
     stamp_set bytecode "$BYTE_HASH"
     say "bytecode: compiled in $(elapsed "$t")s"
 fi
