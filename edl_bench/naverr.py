@@ -23,7 +23,7 @@ import numpy as np
 
 from edl_bench.bagdata import RunData, TruthSeries
 from edl_core.names import Ev, Frame, Source
-from edl_core.rotation import dcm_from_quat
+from edl_core.rotation import dcm_from_quat, dcms_from_quats
 
 
 def nav_error(
@@ -61,23 +61,6 @@ def nav_error(
     }
 
 
-def _dcms(q: np.ndarray) -> np.ndarray:
-    """[n, 3, 3] rotation matrices (body -> reference) of [n, 4] unit quaternions (x, y,
-    z, w): edl_core.rotation.dcm_from_quat, row by row."""
-    x, y, z, w = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
-    R = np.empty((len(q), 3, 3))
-    R[:, 0, 0] = 1.0 - 2.0 * (y * y + z * z)
-    R[:, 0, 1] = 2.0 * (x * y - z * w)
-    R[:, 0, 2] = 2.0 * (x * z + y * w)
-    R[:, 1, 0] = 2.0 * (x * y + z * w)
-    R[:, 1, 1] = 1.0 - 2.0 * (x * x + z * z)
-    R[:, 1, 2] = 2.0 * (y * z - x * w)
-    R[:, 2, 0] = 2.0 * (x * z - y * w)
-    R[:, 2, 1] = 2.0 * (y * z + x * w)
-    R[:, 2, 2] = 1.0 - 2.0 * (x * x + y * y)
-    return R
-
-
 def nav_errors(
     navs: list,
     r_cg: np.ndarray,
@@ -93,7 +76,7 @@ def nav_errors(
     test_naverr.py holds them to nav_error's), a thousand times fewer numpy calls."""
     if not navs:
         return []
-    R = _dcms(q)
+    R = dcms_from_quats(q)
     r = r_cg + np.einsum("nij,nj->ni", R, lever)
     v = v_cg + np.einsum("nij,nj->ni", R, np.cross(w, lever))
     spin = np.array([0.0, 0.0, omega])
@@ -103,7 +86,8 @@ def nav_errors(
     v_nav = np.array([n.velocity for n in navs], float)
     dv = (v_nav - np.cross(spin, r_nav)) - (v - np.cross(spin, r))
     dvv = np.einsum("ni,ni->n", dv, up)
-    dR = np.einsum("nij,nkj->nik", _dcms(np.array([n.orientation for n in navs], float)), R)
+    R_nav = dcms_from_quats(np.array([n.orientation for n in navs], float))
+    dR = np.einsum("nij,nkj->nik", R_nav, R)
     tr = np.trace(dR, axis1=1, axis2=2)
     att = np.degrees(np.arccos(np.clip(0.5 * (tr - 1.0), -1.0, 1.0)))
     alt_true = rn - ground_radius

@@ -60,6 +60,23 @@ def dcm_from_quat(q: np.ndarray) -> np.ndarray:
     )
 
 
+def dcms_from_quats(q: np.ndarray) -> np.ndarray:
+    """[n, 3, 3] rotation matrices of [n, 4] unit quaternions (x, y, z, w): dcm_from_quat
+    of each row, the same arithmetic element by element (so the same bits)."""
+    x, y, z, w = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    R = np.empty((len(q), 3, 3))
+    R[:, 0, 0] = 1.0 - 2.0 * (y * y + z * z)
+    R[:, 0, 1] = 2.0 * (x * y - z * w)
+    R[:, 0, 2] = 2.0 * (x * z + y * w)
+    R[:, 1, 0] = 2.0 * (x * y + z * w)
+    R[:, 1, 1] = 1.0 - 2.0 * (x * x + z * z)
+    R[:, 1, 2] = 2.0 * (y * z - x * w)
+    R[:, 2, 0] = 2.0 * (x * z - y * w)
+    R[:, 2, 1] = 2.0 * (y * z + x * w)
+    R[:, 2, 2] = 1.0 - 2.0 * (x * x + y * y)
+    return R
+
+
 def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Hamilton product a (x) b, both scalar-last."""
     ax, ay, az, aw = a.tolist() if _f64(a) else a

@@ -1,5 +1,7 @@
 """The navigation error of the report (edl_bench.naverr): the batched form, which the
-report uses, against the per-cycle form it replaced, on random states."""
+report uses, against the per-cycle form it replaced, on random states; the batched
+rotation matrices it is built on (edl_core.rotation.dcms_from_quats) against the
+per-quaternion ones to the last bit, and against scipy's."""
 
 from __future__ import annotations
 
@@ -7,8 +9,10 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from edl_bench.naverr import nav_error, nav_errors
+from edl_core.rotation import dcm_from_quat, dcms_from_quats
 
 # Both forms evaluate the same formulas; the sums run in another order (einsum against
 # the matrix products), so they agree to rounding, about 1e-16 relative. The attitude's
@@ -57,3 +61,13 @@ def test_the_batched_errors_are_the_per_cycle_ones():
             assert got[i][k] == pytest.approx(x, abs=tol), (i, k)
     assert nav_errors([], *(np.empty((0, 3)),) * 2, np.empty((0, 4)), *(np.empty((0, 3)),) * 2,
                       omega, np.empty(0)) == []  # fmt: skip
+
+
+def test_the_batched_rotation_matrices_are_each_quaternion_s_to_the_last_bit():
+    q = _unit(np.random.default_rng(3), 500, 4)
+    R = dcms_from_quats(q)
+    assert R.shape == (500, 3, 3)
+    for i in range(len(q)):
+        assert np.array_equal(R[i], dcm_from_quat(q[i])), i
+    # scipy (scalar-last too) as an independent check that they are the rotations
+    assert np.allclose(R, Rotation.from_quat(q).as_matrix(), rtol=0.0, atol=1e-14)
