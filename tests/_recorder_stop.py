@@ -57,8 +57,8 @@ def renewals_not_of_a_stop(renewed: list, windows: list) -> list:
     reliable reader writes its acknowledgements into the writer's port, the sim's
     among them). That port's listener then cannot take the lock to say it lives, and the
     other processes' 1 s check takes it for dead. Seen once (sim_node's port, 11.4 s into
-    a run whose stop began about 7 s in, on a clean clone's loaded run), the run whole and
-    its bytes the in-process run's; not caught in the act."""
+    a clean clone's loaded run), the run whole and its bytes the in-process run's; not
+    caught in the act, so this is the likely cause, not a proven one."""
     out = []
     for name, port, t in renewed:
         if name == "recorder" or not any(a <= t <= b + RENEWAL_GRACE_S for a, b in windows):
