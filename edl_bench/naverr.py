@@ -16,7 +16,6 @@ the local ENU of the truth point, and attitude [deg] (angle of R_nav R_true^T).
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -24,41 +23,6 @@ import numpy as np
 from edl_bench.bagdata import RunData, TruthSeries
 from edl_core.names import Ev, Frame, Source
 from edl_core.rotation import dcm_from_quat, dcms_from_quats
-
-
-def nav_error(
-    nav,
-    r_cg: np.ndarray,
-    v_cg: np.ndarray,
-    q: np.ndarray,
-    w: np.ndarray,
-    lever: np.ndarray,
-    omega: float,
-    ground_radius: float,
-) -> dict:
-    """Errors of one NavSolution against the truth carrier's CG state (MCI), its attitude
-    quaternion (body -> MCI) and rates, with `lever` the IMU point relative to the CG in
-    body axes (see the module doc)."""
-    R = dcm_from_quat(q)
-    r = r_cg + R @ lever
-    v = v_cg + R @ np.cross(w, lever)
-    spin = np.array([0.0, 0.0, omega])
-    up = r / np.linalg.norm(r)
-    r_nav, v_nav = np.asarray(nav.position, float), np.asarray(nav.velocity, float)
-    dv = (v_nav - np.cross(spin, r_nav)) - (v - np.cross(spin, r))
-    dvv = float(dv @ up)
-    dR = dcm_from_quat(np.asarray(nav.orientation, float)) @ R.T
-    att = math.degrees(math.acos(np.clip(0.5 * (np.trace(dR) - 1.0), -1.0, 1.0)))
-    return {
-        "t": float(nav.t),
-        "altitude_true_m": float(np.linalg.norm(r) - ground_radius),
-        "position_m": float(np.linalg.norm(r_nav - r)),
-        "altitude_m": float(nav.altitude - (np.linalg.norm(r) - ground_radius)),
-        "vertical_velocity_mps": dvv,
-        "horizontal_velocity_mps": float(np.linalg.norm(dv - dvv * up)),
-        "attitude_deg": att,
-        "altitude_sigma_m": float(nav.altitude_sigma),
-    }
 
 
 def nav_errors(
@@ -71,9 +35,11 @@ def nav_errors(
     omega: float,
     ground_radius: np.ndarray,
 ) -> list[dict]:
-    """nav_error of each of n solutions at once (the truth arrays [n, 3], [n, 4], the
-    levers [n, 3], the ground radii [n]): the same formulas on arrays (tests/unit/
-    test_naverr.py holds them to nav_error's), a thousand times fewer numpy calls."""
+    """The errors (module doc) of n NavSolutions against the truth carrier's CG states
+    (MCI, [n, 3]), attitude quaternions (body -> MCI, [n, 4]) and rates ([n, 3]), with
+    `lever` the IMU point relative to the CG in body axes ([n, 3]) and the ground radii
+    [n]: one dict per solution, formed on arrays (tests/unit/test_naverr.py holds them to
+    the per-cycle form they replaced)."""
     if not navs:
         return []
     R = dcms_from_quats(q)
