@@ -136,13 +136,22 @@ class EntryAttitudeControl:
 
     def update(self, nav: NavState, dt: float) -> list[float]:
         """One cycle: 8 RCS on-times [s] in 0..dt from the navigation state."""
+        return self.update_from(nav.q_body_mci, nav.v_mci, nav.r_mci, nav.f_body, nav.w_body, dt)
+
+    def update_from(self, q, v, r, f, w, dt: float) -> list[float]:
+        """update() from the state's arrays themselves (attitude body -> MCI, velocity,
+        position, specific force, body rate: NavState's fields), which it only reads (the
+        rate is kept in `last`: give a copy if yours changes in place)."""
+        return self.update_arrays(_f64(q), _f64(v), _f64(r), _f64(f), _f64(w), dt)
+
+    def update_arrays(self, q, v, r, f, w, dt: float) -> list[float]:
+        """update_from() of arrays that are already contiguous float64 vectors."""
         theta, on = np.empty(3), np.empty(self.n)
-        w = _f64(nav.w_body)
         n_on, new, total = K.entry_cycle(
-            _f64(nav.q_body_mci),
-            _f64(nav.v_mci),
-            _f64(nav.r_mci),
-            _f64(nav.f_body),
+            q,
+            v,
+            r,
+            f,
             w,
             self.omega_mars,
             float(dt),

@@ -50,6 +50,45 @@ def solution(nav: Navigator, state: NavState, upd: RadarUpdate) -> NavSolution:
     return out
 
 
+def current_solution(
+    nav: Navigator, cycle: int, upd: RadarUpdate, buf: np.ndarray | None = None
+) -> NavSolution:
+    """solution(nav, nav.state(cycle, outputs_current=True), upd), made in fewer calls:
+    the state's outputs as the last Navigator.cycle_outputs left them, and the arrays
+    views into one new buffer that holds a copy of each (none is the navigator's own):
+    `buf` when given (kernels.quiet_interval fills it), else made here.
+    tests/unit/test_fsw_fastpaths.py holds the two equal."""
+    o = nav._out
+    if buf is None:
+        buf = np.concatenate((nav.r, nav.v, nav.q, nav.w_body, nav.f_body, o[0:3], nav.P.ravel()))
+    o6, o7, o8 = o[6:9].tolist()
+    out = object.__new__(NavSolution)
+    out.__dict__.update(
+        cycle=int(cycle),
+        t=float(nav.t),
+        valid=True,
+        child_frame_id=Frame.NAV_BODY,
+        position=buf[0:3],
+        velocity=buf[3:6],
+        orientation=buf[6:10],
+        angular_velocity=buf[10:13],
+        specific_force=buf[13:16],
+        covariance=buf[19:100],
+        velocity_enu=buf[16:19],
+        altitude=float(o8 - nav.p.ground_radius),
+        altitude_sigma=float(math.sqrt(max(o6, 0.0))),
+        velocity_sigma=float(math.sqrt(max(o7, 0.0))),
+        radar_age=float(math.inf if nav.t_radar is None else nav.t - nav.t_radar),
+        radar_altitude_accepted=upd.altitude_accepted,
+        radar_altitude_rejected=upd.altitude_rejected,
+        radar_velocity_accepted=upd.velocity_accepted,
+        radar_velocity_rejected=upd.velocity_rejected,
+        radar_reopened=upd.reopened,
+        mass=float(nav.mass),
+    )
+    return out
+
+
 def no_solution(cycle: int, t: float, radar_accepted: bool) -> NavSolution:
     """The solution of a flight software without navigation (invalid, NaN)."""
     return NavSolution(
