@@ -65,6 +65,9 @@ if _DISABLED:
             return a * b + c
         return float(Fraction(a) * Fraction(b) + Fraction(c))
 
+    def borrow(arr):
+        return arr
+
 else:
     os.environ.setdefault("NUMBA_CACHE_DIR", _cache_dir())
     from numba import njit as _nb_njit
@@ -92,6 +95,23 @@ else:
     def fma(a: float, b: float, c: float) -> float:
         """a * b + c with one rounding (llvm.fma)."""
         return _llvm_fma(float(a), float(b), float(c))
+
+    @_nb_intrinsic
+    def borrow(typingctx, arr):
+        """arr as a view with no owner: compiled code counts no references on it or on the
+        views made from it. Only for an array its caller keeps alive for the whole call
+        (an argument from Python), never returned or kept."""
+
+        def codegen(context, builder, sig, args):
+            src = context.make_array(sig.args[0])(context, builder, value=args[0])
+            dst = context.make_array(sig.return_type)(context, builder)
+            context.populate_array(
+                dst, data=src.data, shape=src.shape, strides=src.strides,
+                itemsize=src.itemsize, meminfo=None, parent=None,
+            )  # fmt: skip
+            return dst._getvalue()
+
+        return arr(arr), codegen
 
 
 @njit

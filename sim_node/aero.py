@@ -194,7 +194,7 @@ def mach_at(y: np.ndarray, M: Model, b: int, E: np.ndarray, vr: np.ndarray) -> f
     return V / a
 
 
-@njit
+@njit(inline="always")  # one call site (rhs_ws): a call passes the Model field by field
 def _aero(t: float, y: np.ndarray, M: Model, ws: Work, diag: np.ndarray) -> None:
     """Add every body's aerodynamic force (MCI, into ws.F) and moment about its CG (body
     frame, into ws.Mb); the local density goes to diag[:, DB_RHO] (for added mass)."""

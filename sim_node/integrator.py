@@ -14,12 +14,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from edl_core.jit import fma, njit
+from edl_core.jit import borrow, fma, njit
 
 from .aero import mach_at
-from .dynamics import Model, Work, make_work, rhs_ws
+from .dynamics import Model, Work, rhs_ws
 from .junction import spring_point
-from .model import DB_QBAR, JN_MASS, JS_SLACK, N_AUX, from_flat
+from .model import DB_QBAR, JN_MASS, JS_SLACK, N_AUX, from_flat, work_buffers, work_from
 from .rotation import dcm_at
 
 STOP_NONE = 0
@@ -204,17 +204,16 @@ def rk4_steps_m(
     dist: float,
     locate_taut: bool,
     yprev: np.ndarray,
+    wf: np.ndarray,
+    wi: np.ndarray,
 ) -> tuple[float, int, int]:
     """Advance n RK4 steps of size h in place; returns (t, steps taken, stopped).
 
-    diag_l[:, 2] keeps the peak line tensions seen at the step starts."""
+    diag_l[:, 2] keeps the peak line tensions seen at the step starts. wf, wi: the
+    scratch buffers (model.work_buffers) of this model and state, which the caller keeps."""
     m = y.shape[0]
     nl = M.l_kcl.shape[0]
-    w = np.empty((5, m))
-    ws = make_work(M.b_mass.shape[0])
-    before = np.empty(nl)
-    after = np.empty(nl)
-    ytry = np.empty(m)
+    ws, w, ytry, before, after = work_from(wf, wi, M.b_mass.shape[0], m, nl)
     have_before = False  # the last step's end lengths are this step's start lengths
     for s in range(n):
         for i in range(m):
@@ -275,11 +274,28 @@ def _rk4_steps_flat(
     dist: float,
     locate_taut: bool,
     yprev: np.ndarray,
+    wf: np.ndarray,
+    wi: np.ndarray,
 ) -> tuple[float, int, int]:
     return rk4_steps_m(
-        t, y, h, n, from_flat(fb, ib, lay), diag_b, diag_l, mode, sb, sb2, pts, dist,
-        locate_taut, yprev,
+        t, borrow(y), h, n, from_flat(fb, ib, lay), borrow(diag_b), borrow(diag_l), mode, sb,
+        sb2, pts, dist, locate_taut, borrow(yprev), wf, wi,
     )  # fmt: skip
+
+
+# the scratch buffers of the integration calls from Python, one pair per (bodies, state
+# length, lines); no two calls run at once (the kernels hold the GIL)
+_SCRATCH: dict[tuple[int, int, int], tuple[np.ndarray, np.ndarray]] = {}
+
+
+def _scratch(M: Model, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    key = (M.b_mass.shape[0], y.shape[0], M.l_kcl.shape[0])
+    got = _SCRATCH.get(key)
+    if got is None:
+        if len(_SCRATCH) > 64:  # a bound for a long-lived process of many trains
+            _SCRATCH.clear()
+        got = _SCRATCH[key] = work_buffers(*key)
+    return got
 
 
 def rk4_steps(
@@ -300,9 +316,10 @@ def rk4_steps(
 ) -> tuple[float, int, int]:
     """Advance n RK4 steps of size h in place; returns (t, steps taken, stopped)
     (rk4_steps_m, called with the Model's buffers)."""
+    wf, wi = _scratch(M, y)
     return _rk4_steps_flat(
         t, y, h, n, M.fb, M.ib, M.lay, diag_b, diag_l, mode, sb, sb2, pts, dist, locate_taut,
-        yprev,
+        yprev, wf, wi,
     )  # fmt: skip
 
 
@@ -330,9 +347,12 @@ def _rk4_cycle_flat(
     pb: int,
     E: np.ndarray,
     vr: np.ndarray,
+    wf: np.ndarray,
+    wi: np.ndarray,
 ) -> tuple[float, int, int, float, int, float, bool, float, float]:
     """rk4_steps_m with what TruthSim.advance does around it in the same call (see
     rk4_cycle)."""
+    y, diag_b, diag_l, yprev = borrow(y), borrow(diag_b), borrow(diag_l), borrow(yprev)
     if start:
         for i in range(y.shape[0] - N_AUX, y.shape[0]):
             y[i] = 0.0
@@ -340,7 +360,7 @@ def _rk4_cycle_flat(
             diag_l[i, 2] = 0.0
     M = from_flat(fb, ib, lay)
     t, done, stopped = rk4_steps_m(
-        t, y, h, n, M, diag_b, diag_l, mode, sb, sb2, pts, dist, locate_taut, yprev
+        t, y, h, n, M, diag_b, diag_l, mode, sb, sb2, pts, dist, locate_taut, yprev, wf, wi
     )
     # the largest dynamic pressure as np.maximum.reduce gives it (a NaN anywhere wins)
     q = diag_b[0, DB_QBAR]
@@ -395,9 +415,10 @@ def rk4_cycle(
     and, for pb >= 0, dynamics.probe(M, y, pb, ground_radius) at the end state: body pb's
     Mach number and CG height, else (0, NaN)).
     Each value is the one the numpy form gives, to the last bit."""
+    wf, wi = _scratch(M, y)
     return _rk4_cycle_flat(
         t, y, h, n, M.fb, M.ib, M.lay, diag_b, diag_l, mode, sb, sb2, pts, dist, locate_taut,
-        yprev, start, cand, ground_radius, pb, _PROBE_E, _PROBE_VR,
+        yprev, start, cand, ground_radius, pb, _PROBE_E, _PROBE_VR, wf, wi,
     )  # fmt: skip
 
 

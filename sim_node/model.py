@@ -8,7 +8,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from edl_core.jit import njit
+from edl_core.jit import borrow, njit
 
 AERO_NONE = 0
 AERO_CAPSULE = 1
@@ -220,7 +220,14 @@ def rebuilt(M: Model, **changes) -> Model:
 @njit
 def from_flat(fb: np.ndarray, ib: np.ndarray, lay: np.ndarray) -> Model:
     """The Model whose fields are views into fb (float64) and ib (int64) as laid out in
-    lay (rows of LAYOUT: offset, then the shape); numba builds it without unboxing."""
+    lay (rows of LAYOUT: offset, then the shape); numba builds it without unboxing.
+
+    The views have no owner (edl_core.jit.borrow): the compiled code counts no references
+    on them, which it otherwise does each time a function binds a field or passes one on
+    (an atomic increment and decrement each: a third of a one-body right-hand side's
+    time, docs/speed.md). The buffers are the entry point's arguments, which its caller
+    keeps alive through the call; no kernel returns a field or keeps one."""
+    fb, ib, lay = borrow(fb), borrow(ib), borrow(lay)
     return Model(
         _v1(fb, lay, 0),  # planet
         fb[lay[1, 0]],  # ground_elev
@@ -299,6 +306,75 @@ class Work(NamedTuple):
     jm: np.ndarray  # [4, 3] full balance: -dG/dp rows 0-2, G row 3
     K6: np.ndarray  # [6, 6] a body's inertia with an offset apparent mass (dynamics._am_accel)
     f6: np.ndarray  # [6] its right-hand side, then its solution
+
+
+# The scratch of one integration call (sim_node.integrator.rk4_steps_m) in two flat
+# buffers the caller keeps (work_buffers): the Work of nb bodies, then the RK4 stages
+# (5 rows of the state's length m), a trial state (m) and the line lengths before and
+# after a step (nl each); int64: the Work's two index arrays.
+WORK_FLOATS_PER_BODY = 16  # F, Mb (3 each), Rs (9), meff (1)
+WORK_FLOATS_FIXED = 146  # g, vr, pa, va, pb, vb, pj, vj (3 each), E 9, jq, ju 24, jt 8, jo 3,
+# jm 12, K6 36, f6 6
+WORK_INTS = 16  # jl, ja (8 each)
+
+
+def work_buffers(nb: int, m: int, nl: int) -> tuple[np.ndarray, np.ndarray]:
+    """The (float64, int64) scratch buffers of an integration call of nb bodies, a state of
+    length m and nl lines (work_from carves them)."""
+    n = WORK_FLOATS_PER_BODY * nb + WORK_FLOATS_FIXED + 6 * m + 2 * nl
+    return np.empty(n), np.empty(WORK_INTS, dtype=np.int64)
+
+
+@njit
+def work_from(
+    wf: np.ndarray, wi: np.ndarray, nb: int, m: int, nl: int
+) -> tuple[Work, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(Work, stages (5, m), trial state (m), lengths before (nl), after (nl)) as views
+    with no owner into the caller's buffers (work_buffers; edl_core.jit.borrow: no
+    reference counting on them), the Work zeroed as make_work makes it."""
+    f, ii = borrow(wf), borrow(wi)
+    nw = WORK_FLOATS_PER_BODY * nb + WORK_FLOATS_FIXED
+    for k in range(nw):
+        f[k] = 0.0
+    for k in range(WORK_INTS):
+        ii[k] = 0
+    o = 0
+    F = f[o : o + 3 * nb].reshape((nb, 3))
+    o += 3 * nb
+    Mb = f[o : o + 3 * nb].reshape((nb, 3))
+    o += 3 * nb
+    Rs = f[o : o + 9 * nb].reshape((nb, 3, 3))
+    o += 9 * nb
+    meff = f[o : o + nb]
+    o += nb
+    g, vr, pa, va = f[o : o + 3], f[o + 3 : o + 6], f[o + 6 : o + 9], f[o + 9 : o + 12]
+    pb, vb, pj, vj = f[o + 12 : o + 15], f[o + 15 : o + 18], f[o + 18 : o + 21], f[o + 21 : o + 24]
+    o += 24
+    E = f[o : o + 9].reshape((3, 3))
+    o += 9
+    jq = f[o : o + 24].reshape((8, 3))
+    o += 24
+    ju = f[o : o + 24].reshape((8, 3))
+    o += 24
+    jt = f[o : o + 8]
+    o += 8
+    jo = f[o : o + 3]
+    o += 3
+    jm = f[o : o + 12].reshape((4, 3))
+    o += 12
+    K6 = f[o : o + 36].reshape((6, 6))
+    o += 36
+    f6 = f[o : o + 6]
+    o += 6
+    ws = Work(F, Mb, Rs, meff, g, vr, pa, va, pb, vb, E, pj, vj, jq, ju, ii[0:8], jt, ii[8:16],
+              jo, jm, K6, f6)  # fmt: skip
+    stages = f[o : o + 5 * m].reshape((5, m))
+    o += 5 * m
+    ytry = f[o : o + m]
+    o += m
+    before = f[o : o + nl]
+    after = f[o + nl : o + 2 * nl]
+    return ws, stages, ytry, before, after
 
 
 @njit
