@@ -182,7 +182,7 @@ def _timed_closed_loop(spec) -> dict:
         if ph is None:
             ph = phases[fsw.seq.phase] = [0, 0.0, 0.0, 0.0, 0.0]
         t0 = clock()
-        truth = sim.truth() if sim.radar_power else None
+        truth = sim.motion() if sim.radar_power else None  # as run_inprocess, no sink
         t1 = clock()
         imu, disc = sim.imu(), sim.discrete()
         r = radar.measure(truth) if truth is not None else radar.off(sim.cycle, sim.t)

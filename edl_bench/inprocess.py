@@ -212,8 +212,9 @@ def run_inprocess(
             for when in ckw.due(sim.cycle) if ckw is not None else ():
                 ckw.write(when, sim, radar, fsw or script, {"touchdown_sent": touchdown_sent})
             # the snapshot is built only when someone reads it: a sink, or a powered radar
+            # (which reads the bodies' motion alone: TruthSim.motion, the same figures)
             want = bool(sink) and sink.wants_truth(sim)
-            truth = sim.truth() if want or sim.radar_power else None
+            truth = sim.truth() if want else sim.motion() if sim.radar_power else None
             imu, disc = sim.imu(), sim.discrete()
             if inj is not None and not inj.started:
                 radar.set_injected(inj.start(sim.cycle, imu.t))  # as fault_node, on imu 0

@@ -133,20 +133,12 @@ def _turn_and_rows(
     _enu_rows(y, b_off, rigid, diag_b, M, q, om, origin, ground_radius, rows, enu)
 
 
-def truth_snapshot(
-    train: Train,
-    y: np.ndarray,
-    model: dyn.Model,
-    diag_b: np.ndarray,
-    diag_l: np.ndarray,
-    env: Environment,
-    t: float,
-    cycle: int,
-    radar_power: bool,
-) -> Truth:
-    """Truth at (t, y), all bodies at once; diag_b/diag_l hold the right-hand side's
-    diagnostics at that state (aero angles, tensions; diag_l[:, 2] the peak tensions of
-    the cycle that ended)."""
+def _state_rows(
+    train: Train, y: np.ndarray, model: dyn.Model, diag_b: np.ndarray, env: Environment, t: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Every body's MCI rows (r, v, q, w: 13) and site-ENU rows (position, velocity,
+    quaternion, height: 11) at (t, y) (_turn_and_rows, or _enu_rows for ENU axes of
+    another array type)."""
     pl = env.planet
     A = env.enu_axes
     nb = len(train.bodies)
@@ -166,6 +158,86 @@ def truth_snapshot(
             y, model.b_off, model.b_rigid, diag_b, M, quat_from_dcm(M), pl.rotation_rate,
             env.origin_enu, env.ground_radius, rows, enu,
         )  # fmt: skip
+    return rows, enu
+
+
+# the aerodynamic force of a body in a motion snapshot: not evaluated (read-only, shared)
+_NOT_EVALUATED = np.full(3, math.nan)
+_NOT_EVALUATED.setflags(write=False)
+_NO_DIAG: dict[tuple, np.ndarray] = {}  # zero diagnostics by shape (only read)
+
+
+def motion_snapshot(
+    train: Train,
+    y: np.ndarray,
+    model: dyn.Model,
+    diag_b: np.ndarray,
+    env: Environment,
+    t: float,
+    cycle: int,
+    radar_power: bool,
+) -> Truth:
+    """The bodies' motion at (t, y) as truth_snapshot gives it (the same rows, the same
+    bits), without what only the right-hand side's diagnostics hold: no lines; each body's
+    angle of attack, Mach, dynamic pressure and aerodynamic force NaN; the wind and the
+    density NaN; and without the massless junction (a point solved from its lines'
+    balance, not a body that moves by itself: its point is a diagnostic). For a reader of
+    the bodies' motion alone (a powered radar in a run that records nothing). diag_b is
+    not read (every row from the state)."""
+    key = diag_b.shape
+    none = _NO_DIAG.get(key)
+    if none is None:
+        none = _NO_DIAG[key] = np.zeros(key)  # no row marked solved: all from y
+    rows, enu = _state_rows(train, y, model, none, env, t)
+    jn = model.jn
+    skip = int(jn[1]) if int(jn[1]) >= 0 and int(jn[0]) != dyn.JN_MASS else -1
+    R, V, Q, W = rows[:, 0:3], rows[:, 3:6], rows[:, 6:10], rows[:, 10:13]
+    P_enu, V_enu, Q_enu = enu[:, 0:3], enu[:, 3:6], enu[:, 6:10]
+    agl = enu[:, 10].tolist()
+    nan = math.nan
+    bodies = []
+    for i, b in enumerate(train.bodies):
+        if i == skip:
+            continue
+        bt = object.__new__(BodyTruth)  # the fields in their order, as truth_snapshot
+        bt.__dict__.update(
+            name=b.name,
+            dof=6 if b.rigid else 3,
+            parts=tuple(b.parts),
+            cg_station=b.cg.copy(),
+            position=R[i],
+            velocity=V[i],
+            orientation=Q[i],
+            angular_velocity=W[i],
+            position_enu=P_enu[i],
+            velocity_enu=V_enu[i],
+            orientation_enu=Q_enu[i],
+            altitude_agl=agl[i],
+            mass=b.mass,
+            total_aoa=nan,
+            mach=nan,
+            dynamic_pressure=nan,
+            aero_force=_NOT_EVALUATED,
+        )
+        bodies.append(bt)
+    return Truth(cycle, t, str(train.configuration), bodies, [], radar_power, _NOT_EVALUATED, nan)
+
+
+def truth_snapshot(
+    train: Train,
+    y: np.ndarray,
+    model: dyn.Model,
+    diag_b: np.ndarray,
+    diag_l: np.ndarray,
+    env: Environment,
+    t: float,
+    cycle: int,
+    radar_power: bool,
+) -> Truth:
+    """Truth at (t, y), all bodies at once; diag_b/diag_l hold the right-hand side's
+    diagnostics at that state (aero angles, tensions; diag_l[:, 2] the peak tensions of
+    the cycle that ended)."""
+    rows, enu = _state_rows(train, y, model, diag_b, env, t)
     R, V, Q, W = rows[:, 0:3], rows[:, 3:6], rows[:, 6:10], rows[:, 10:13]
     P_enu, V_enu, Q_enu, agl = enu[:, 0:3], enu[:, 3:6], enu[:, 6:10], enu[:, 10]
     # The contract's dataclasses filled field by field in their order, without the

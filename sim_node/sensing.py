@@ -13,7 +13,7 @@ from edl_core.rotation import dcm_from_quat, norm
 
 from . import dynamics as dyn
 from .integrator import points_below
-from .outputs import truth_snapshot
+from .outputs import motion_snapshot, truth_snapshot
 
 
 class Sensing:
@@ -144,3 +144,12 @@ class Sensing:
             self.cycle,
             self.radar_power,
         )
+
+    def motion(self) -> Truth:
+        """The bodies' motion at the current cycle, as truth() gives it, without the
+        right-hand side's diagnostics (outputs.motion_snapshot: no lines, no aerodynamic
+        figures, no massless junction); nothing in the state or the diagnostics moves."""
+        return motion_snapshot(
+            self.train, self.y, self.model, self.diag_b, self.env, self.t, self.cycle,
+            self.radar_power,
+        )  # fmt: skip
