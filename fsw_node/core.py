@@ -374,9 +374,9 @@ class FlightSoftware:
     # other input out of order, in a phase before the radar is powered. Nearly every
     # cycle before the radar comes on is one (16 of the nominal's 20 thousand). It runs
     # through the same calls as any other cycle, minus the checks' and the navigation
-    # state's objects that such a cycle does not need; tests/unit/test_fsw_quiet.py holds
-    # every output and the whole core's state equal to the general path's, cycle by
-    # cycle, through the nominal and through faults that make cycles not quiet.
+    # state's objects that such a cycle does not need. tests/integration/test_fsw_quiet.py
+    # holds every output and the whole core's state equal to the general path's, cycle by
+    # cycle, through the nominal and through inputs that make cycles not quiet.
     quiet_path = True  # False: every cycle through the general path (the tests' reference)
 
     def _quiet_step(self, imu, radar, disc) -> FswOutput | None:
