@@ -121,7 +121,10 @@ class Sequencer:
         return d[2]
 
     def fired(self, name: str) -> bool:
-        return any(s.trigger.fired_at is not None for s in self._named().get(name, ()))
+        for s in self._named().get(name, ()):  # any(...) without the generator
+            if s.trigger.fired_at is not None:
+                return True
+        return False
 
     def evaluate(self, inp: SeqInputs) -> list[Fired]:
         """Evaluate the enabled triggers in sequence order; a step enabled by one firing

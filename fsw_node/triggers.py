@@ -83,7 +83,9 @@ class Trigger:
 
     def evaluate(self, t: float) -> str | None:
         """Returns the firing reason if the trigger fires in this cycle, else None."""
-        if self.fired or not self.window_open(t):
+        # not fired and the window open (self.fired, self.window_open(t)), without the calls
+        e = self.enabled_at
+        if self.fired_at is not None or e is None or not t - e >= self.arm_delay - TIME_EPS:
             return None
         holds, why = self.condition()
         self.count = self.count + 1 if holds else 0
