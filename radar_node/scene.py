@@ -17,7 +17,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from edl_core import blas
 from edl_core.contract import BodyTruth
+from edl_core.jit import njit
 from edl_core.rotation import cross, dcm_from_quat, norm
 
 from .beam_kernel import antenna_pose, beam_ranges
@@ -27,18 +29,37 @@ from .parameters import RadarParams
 QUAT_NORM_TOL = 1e-6
 
 
+@njit
+def _body_figures(p, v, q, w, c) -> tuple[bool, float]:
+    """bad_body's figures of contiguous float64 vectors in one call: whether every element
+    is finite, and |q| as edl_core.rotation.norm forms it (numpy's q @ q, its own BLAS)."""
+    ok = True
+    for a in (p, v, q, w, c):
+        for i in range(a.shape[0]):
+            if not math.isfinite(a[i]):
+                ok = False
+    return ok, math.sqrt(blas.dot(q.shape[0], q, q))
+
+
 def bad_body(b: BodyTruth) -> str:
     """Why a body's truth state is unusable, or "" if it is fine."""
     arrs = (b.position_enu, b.velocity_enu, b.orientation_enu, b.angular_velocity, b.cg_station)
     p, v, q, w, c = arrs
-    if all(type(a) is np.ndarray and a.dtype == np.float64 and a.ndim == 1 for a in arrs):
+    qn = None
+    if all(
+        type(a) is np.ndarray and a.dtype == np.float64 and a.ndim == 1 and a.flags.c_contiguous
+        for a in arrs
+    ):
+        finite, qn = _body_figures(p, v, q, w, c)
+    elif all(type(a) is np.ndarray and a.dtype == np.float64 and a.ndim == 1 for a in arrs):
         xs = p.tolist() + v.tolist() + q.tolist() + w.tolist() + c.tolist()
         finite = all(map(math.isfinite, xs))
     else:
         finite = bool(np.all(np.isfinite(np.concatenate(arrs))))
     if not finite:
         return f"truth state of '{b.name}' has a non-finite value"
-    qn = float(norm(b.orientation_enu))
+    if qn is None:
+        qn = float(norm(b.orientation_enu))
     if abs(qn - 1.0) > QUAT_NORM_TOL:
         return f"truth quaternion of '{b.name}' not normalised (|q| = {qn:.9f})"
     return ""

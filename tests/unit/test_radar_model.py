@@ -16,7 +16,9 @@ import pytest
 
 from edl_core.contract import BodyTruth, Truth
 from edl_core.frames import Planet, Site
+from edl_core.rotation import norm
 from radar_node.core import Radar, RadarParams
+from radar_node.scene import QUAT_NORM_TOL, _body_figures
 
 REPO = Path(__file__).resolve().parents[2]
 RADAR_FILE = REPO / "config/radar/phoenix_radar.yaml"
@@ -472,3 +474,23 @@ def test_injected_power_loss_turns_the_radar_off_and_unknown_kinds_are_refused()
         r.inject("x", "radar_explodes", True)
     with pytest.raises(ValueError, match="beam 7"):
         r.inject("x", "radar_beam_lost", True, {"beam": 7})
+
+
+def test_the_bodies_checks_compiled_path_is_the_general_one():
+    """scene.bad_body's compiled figures (contiguous float64 vectors) give the general
+    path's verdicts and |q| to the last bit: random states, each with a NaN or an
+    infinity put anywhere, and quaternions off unit length by around the tolerance."""
+    rng = np.random.default_rng(11)
+    for i in range(3000):
+        arrs = [rng.normal(0, 10 ** rng.uniform(-3, 6), n) for n in (3, 3, 4, 3, 3)]
+        q = arrs[2]
+        q /= math.sqrt(float(q @ q))
+        q *= 1.0 + rng.choice([0.0, 0.5, 1.0, 2.0]) * QUAT_NORM_TOL * rng.choice([-1, 1])
+        if i % 3 == 0:
+            j = rng.integers(5)
+            arrs[j][rng.integers(arrs[j].shape[0])] = rng.choice([math.nan, math.inf, -math.inf])
+        finite, qn = _body_figures(*arrs)
+        xs = [x for a in arrs for x in a.tolist()]
+        assert finite == all(map(math.isfinite, xs))
+        want = norm(arrs[2])
+        assert qn == want or (math.isnan(qn) and math.isnan(want))
