@@ -1,8 +1,8 @@
 """The flight software's quiet cycles (FlightSoftware._quiet_step: a good IMU sample right
 after the last, the radar off, nothing out of order) give what the general path gives:
 every output of every cycle to the last bit, and the whole core's state, through the
-nominal and through inputs that make cycles not quiet (each kind the quiet path declines),
-with the cycles after them quiet again.
+nominal and through odd inputs: those the quiet path declines (the cycles after them quiet
+again) and those it takes as the general path does.
 
 The reference is the same core with `quiet_path = False` (every cycle through the general
 path, the code the quiet path shortens), fed the same inputs."""
@@ -174,8 +174,9 @@ _QUIET_TOO = (110, 160, 170)
 
 
 def test_cycles_that_are_not_quiet_run_the_general_path(nominal):
-    """Through 200 cruise cycles with one odd input every ten: each odd cycle goes the
-    general path (its faults reported), and the two cores stay equal to the last bit."""
+    """Through 200 cruise cycles with one odd input every ten: each odd cycle the quiet
+    path declines goes the general path (its faults reported), the others (_QUIET_TOO)
+    are quiet, and the two cores stay equal to the last bit."""
     sim = cores.make_sim(nominal, 0)
     radar = cores.make_radar(nominal, 0)
     quick, ref = _pair(nominal)
