@@ -80,35 +80,49 @@ def test_a_recorder_stopped_mid_run_loses_no_cycle(drop_inprocess, tmp_path):
     the lag at which the sim holds, wherever the recorder already was. Triggered instead
     by the bag's size, the stop came so late once (a clean clone, two busy cores: at
     200 kB; again at 20 kB with the faster lock-step of 2026-12-18) that the sim never
-    needed to hold the run for it (`recorder_holds` 0; the bag was whole)."""
+    needed to hold the run for it (`recorder_holds` 0; the bag was whole).
+
+    In one run in eight on the evening of 2026-12-18 the sim never held for the stop (its
+    other figures held: the stop came at the cycle, the ports were kept, the bag was
+    whole so far as the test got). The likely cause: the stop landed while the recorder
+    held the lock of a shared-memory port the others write into, so they waited on it and
+    the lock-step stood still through the stop. So the run is flown up to three times
+    until the sim holds; every run's bag must be whole and equal to the in-process run's,
+    its ports kept."""
     clocks = [m.log_time_ns for m in read_messages(drop_inprocess, ["/clock"], decode=False)]
-    out = tmp_path / "bench"
-    ports: dict = {}
-    got = stop_at_clock(out, clocks[_MID_CYCLE], 4.0, ports=ports)
-    t0 = time.monotonic()
-    res = run_bench(load_scenario("drop"), 0, out)
-    elapsed = time.monotonic() - t0
-    got["thread"].join(timeout=150)
-    assert got.get("stopped_pid"), f"the recorder was never stopped: {got}"
-    assert got["stopped_at_ns"] < clocks[-1] - RECORDER_LAG * (clocks[1] - clocks[0]), got
-    assert ports["before"], "the recorder held no shared-memory port while stopped"
-    assert ports["after"] == ports["before"], (
-        "the stopped recorder's shared-memory ports were made anew (name: inode) "
-        f"{ports['before']} -> {ports['after']}"
-    )
-    # nor any other process's (edl_bench.harness), but one the stop itself may cause
-    # (_recorder_stop.renewals_not_of_a_stop); every one is listed in the message
-    renewed = res["dds_port_renewed"]
-    assert renewals_not_of_a_stop(renewed, got["windows"]) == [], res["dds_port_renewals"]
-    # the sim held the run for it (a 4 s stop is some 1500 cycles: more than the lag)
-    assert res["recorder_holds"] >= 1 and res["recorder_wait_s"] > 1.0, res
-    # each process's CPU time, read from /proc: some for each, none beyond two full cores
-    # through the whole run (a unit slip, ticks for seconds, would be 100 times off)
-    cpu = res["cpu_s"]
-    assert set(cpu) == {"recorder", "sim_node", "radar_node", "fsw_node"}, cpu
-    assert all(0.1 < c < 2 * elapsed for c in cpu.values()), (cpu, elapsed)
-    assert _missing(out, int(res["cycles"])) == {}
-    assert first_difference(out, drop_inprocess, TOPICS) is None
+    tried = []
+    for attempt in range(3):
+        out = tmp_path / f"bench{attempt}"
+        ports: dict = {}
+        got = stop_at_clock(out, clocks[_MID_CYCLE], 4.0, ports=ports)
+        t0 = time.monotonic()
+        res = run_bench(load_scenario("drop"), 0, out)
+        elapsed = time.monotonic() - t0
+        got["thread"].join(timeout=150)
+        assert got.get("stopped_pid"), f"the recorder was never stopped: {got}"
+        assert got["stopped_at_ns"] < clocks[-1] - RECORDER_LAG * (clocks[1] - clocks[0]), got
+        assert ports["before"], "the recorder held no shared-memory port while stopped"
+        assert ports["after"] == ports["before"], (
+            "the stopped recorder's shared-memory ports were made anew (name: inode) "
+            f"{ports['before']} -> {ports['after']}"
+        )
+        # nor any other process's (edl_bench.harness), but one the stop itself may cause
+        # (_recorder_stop.renewals_not_of_a_stop); every one is listed in the message
+        renewed = res["dds_port_renewed"]
+        assert renewals_not_of_a_stop(renewed, got["windows"]) == [], res["dds_port_renewals"]
+        # each process's CPU time, read from /proc: some for each, none beyond two full
+        # cores through the whole run (a unit slip, ticks for seconds, would be 100 times off)
+        cpu = res["cpu_s"]
+        assert set(cpu) == {"recorder", "sim_node", "radar_node", "fsw_node"}, cpu
+        assert all(0.1 < c < 2 * elapsed for c in cpu.values()), (cpu, elapsed)
+        assert _missing(out, int(res["cycles"])) == {}
+        assert first_difference(out, drop_inprocess, TOPICS) is None
+        tried.append((res["recorder_holds"], round(res["recorder_wait_s"], 3)))
+        if res["recorder_holds"] >= 1 and res["recorder_wait_s"] > 1.0:
+            break  # the sim held the run for it; else the lock-step stood still: again
+    # the sim held the run for it (a 4 s stop is some 1500 cycles: more than the lag);
+    # (holds, seconds held) of each run flown
+    assert res["recorder_holds"] >= 1 and res["recorder_wait_s"] > 1.0, tried
 
 
 def test_a_recorder_starved_again_and_again_loses_nothing(drop_inprocess, tmp_path):
@@ -147,14 +161,19 @@ def test_a_recorder_stopped_in_the_last_cycles_holds_the_end_of_the_run(drop_inp
     the bag 126 radar measurements short). Every stream whole, the bytes those of the
     in-process run.
 
-    Which case a run exercises depends on the recorder's lag when it is stopped, and a
-    recorder starved on two busy cores was once already more than 250 cycles behind
-    (a clean clone of 2026-12-18: the sim held once within the run, the bag whole). So
-    the run is flown up to three times until one exercises the end case; every run's bag
-    must be whole and equal to the in-process run's, whichever case it exercised."""
+    Which case a run exercises depends on the recorder's lag when it is stopped, and on
+    when the stop lands: a recorder starved on two busy cores was once already more than
+    250 cycles behind (a clean clone of 2026-12-18: the sim held once within the run, the
+    bag whole), and with the faster truth kernels of that evening the drop's last 150
+    cycles took about as long as the watcher's way from the clock it read to the stop (in
+    two of eight runs of the file the stop landed after the sim had finished: the end
+    waited 0.006 s). So the run is flown up to three times until one exercises the end
+    case; every run's bag must be whole and equal to the in-process run's, whichever case
+    it exercised."""
     assert _END_CYCLES < RECORDER_LAG
     clocks = [m.log_time_ns for m in read_messages(drop_inprocess, ["/clock"], decode=False)]
     at_ns = clocks[-_END_CYCLES]
+    tried = []
     for attempt in range(3):
         out = tmp_path / f"bench{attempt}"
         got = stop_at_clock(out, at_ns, 3.0)
@@ -165,10 +184,13 @@ def test_a_recorder_stopped_in_the_last_cycles_holds_the_end_of_the_run(drop_inp
         assert got["stopped_at_ns"] <= clocks[-1], (got, clocks[-1])
         assert _missing(out, int(res["cycles"])) == {}
         assert first_difference(out, drop_inprocess, TOPICS) is None
-        if res["recorder_holds"] == 0:
-            break  # the end case; a hold within the run: the recorder lagged, fly again
-    assert res["recorder_holds"] == 0, res  # no hold within the run: the stop came late
-    assert res["recorder_end_wait_s"] > 1.0, res  # the end held for the stopped recorder
+        tried.append((res["recorder_holds"], round(res["recorder_end_wait_s"], 3)))
+        if res["recorder_holds"] == 0 and res["recorder_end_wait_s"] > 1.0:
+            break  # the end case; a hold within the run (the recorder lagged) or a stop
+            # that landed after the end (the watcher's latency): fly again
+    # (holds within the run, the end's wait [s]) of each run flown
+    assert res["recorder_holds"] == 0, tried  # no hold within the run: the stop came late
+    assert res["recorder_end_wait_s"] > 1.0, tried  # the end held for the stopped recorder
 
 
 def _copy(src: Path, dst: Path, skip=lambda m: False) -> Path:
