@@ -166,8 +166,8 @@ def test_a_recorder_stopped_in_the_last_cycles_holds_the_end_of_the_run(drop_inp
     250 cycles behind (a clean clone of 2026-12-18: the sim held once within the run, the
     bag whole), and with the faster truth kernels of that evening the drop's last 150
     cycles took about as long as the watcher's way from the clock it read to the stop (in
-    two of eight runs of the file the stop landed after the sim had finished: the end
-    waited 0.006 s). So the run is flown up to three times until one exercises the end
+    one of eight runs of the file the end waited 0.006 s: the stop most likely landed after
+    the sim had finished). So the run is flown up to three times until one exercises the end
     case; every run's bag must be whole and equal to the in-process run's, whichever case
     it exercised."""
     assert _END_CYCLES < RECORDER_LAG
