@@ -56,20 +56,24 @@ from edl_core.params import Opt, Qty, load, read_yaml
 
 from .config import EdlConfig, load_edl_config
 from .faults import (
-    MAX_IMU_INTERVAL_CYCLES,
     FaultReporter,
-    _switch,
-    _vec3,
     check_discrete,
     check_imu_force,
     check_radar,
 )
 from .inputs import FswInputs
-from .kernels import quiet_interval
 from .mass import MassEstimate
-from .nav_solution import current_solution, no_solution, solution
-from .navigation import Navigator, RadarUpdate
-from .sequencer import EdlSequence, SeparationSequence, SeqInputs, Sequencer, SoundSpeed
+from .nav_solution import no_solution, solution
+from .navigation import Navigator, RadarUpdate, no_update
+from .quiet import ENTRY_PHASES, quiet_step
+from .sequencer import (
+    EdlSequence,
+    SeparationSequence,
+    SeqInputs,
+    Sequencer,
+    SoundSpeed,
+    seq_inputs,
+)
 
 SCHEMA = {
     "mode": Opt(str, choices=("separation_only",), optional=True, default="separation_only"),
@@ -78,9 +82,6 @@ SCHEMA = {
     "radar_power_on_at_start": Opt(bool),
 }
 DESCENT_PHASES = (FP.SEPARATED, FP.POWERED_DESCENT, FP.CONSTANT_VELOCITY, FP.LANDED)
-ENTRY_PHASES = (FP.CRUISE, FP.ENTRY)
-# The phases whose cycles can be quiet (FlightSoftware._quiet_step): the radar still off.
-QUIET_PHASES = (FP.CRUISE, FP.ENTRY, FP.PARACHUTE, FP.DESCENT_ON_CHUTE)
 # The separation-only mode has no fault section: a persisting fault is repeated every
 # 20 cycles (1 s at 20 Hz), as in the EDL file.
 DROP_FAULT_REPEAT_CYCLES = 20
@@ -133,34 +134,6 @@ def load_control(path: Path):
         raise
     p = control.load_control(path)
     return control.EntryAttitudeControl(p), control.DescentControl(p)
-
-
-_NO_UPDATE = dict(RadarUpdate().__dict__)
-
-
-def _no_update() -> RadarUpdate:
-    """RadarUpdate() (nothing done) without the constructor's call."""
-    u = object.__new__(RadarUpdate)
-    u.__dict__.update(_NO_UPDATE)
-    return u
-
-
-def _seq_inputs(t, sensed, h, speed, a, radar_altitude, accepted, legs) -> SeqInputs:
-    """SeqInputs(t=t, ...) without the constructor's call, every field in its order."""
-    seq_in = object.__new__(SeqInputs)
-    seq_in.__dict__.update(
-        t=t,
-        sensed_accel=sensed,
-        nav_valid=True,
-        altitude=h,
-        mach=speed / a,
-        speed=speed,
-        speed_of_sound=a,
-        radar_altitude=radar_altitude,
-        radar_accepted=accepted,
-        legs=legs,
-    )
-    return seq_in
 
 
 class FlightSoftware:
@@ -370,103 +343,14 @@ class FlightSoftware:
         return FswOutput(cmd, events, phase, nav)
 
     # ------------------------------------------------------------------ quiet cycles
-    # A quiet cycle: a good IMU sample right after the last one, the radar off and no
-    # other input out of order, in a phase before the radar is powered. Nearly every
-    # cycle before the radar comes on is one (16 of the nominal's 20 thousand). It runs
-    # through the same calls as any other cycle, minus the checks' and the navigation
-    # state's objects that such a cycle does not need. tests/integration/test_fsw_quiet.py
-    # holds every output and the whole core's state equal to the general path's, cycle by
-    # cycle, through the nominal and through inputs that make cycles not quiet.
+    # A quiet cycle (a good IMU sample right after the last, the radar off, nothing out of
+    # order, before the radar is powered) takes a shorter path: fsw_node/quiet.py.
     quiet_path = True  # False: every cycle through the general path (the tests' reference)
 
     def _quiet_step(self, imu, radar, disc) -> FswOutput | None:
         """step(imu, radar, disc) of a quiet cycle, or None, having changed nothing, for
-        any other (the general path then runs it)."""
-        seq = self.seq
-        if (
-            self.radar_power
-            or not self.edl
-            or seq.phase not in QUIET_PHASES
-            or len(self.last_duty) != 0  # (no engine duty: the mass burn does nothing)
-            or imu is None
-            or not imu.valid
-        ):
-            return None
-        dv, da, dt, ti = imu.delta_v, imu.delta_angle, imu.dt, imu.t
-        if not (
-            _vec3(dv)
-            and _vec3(da)
-            and dv.flags.c_contiguous
-            and da.flags.c_contiguous
-            and type(dt) is float
-            and type(ti) is float
-            and math.isfinite(ti)  # the cycle's time is the IMU's (step)
-        ):
-            return None
-        # check_imu_force's tests, in the order that makes each cheapest
-        p = self.p.nav
-        c, last, ran = imu.cycle, self.last_imu_cycle, self.last_step
-        if last is None or c <= last or not 0.0 < dt <= MAX_IMU_INTERVAL_CYCLES * p.cycle:
-            return None
-        ran = last if ran is None else max(ran, last or -1)
-        if c - max(1, round(dt / p.cycle)) + 1 > ran + 1:  # a gap
-            return None
-        k = int(c)
-        # the radar off (check_radar: no fault, nothing for the filter; _radar_faults:
-        # nothing lost before the lock)
-        if radar is not None and (
-            radar.cycle != k
-            or radar.altitude_valid
-            or radar.velocity_valid
-            or not _vec3(radar.velocity)
-        ):
-            return None
-        legs = None
-        if disc is not None:
-            if disc.cycle != k:
-                return None
-            legs = list(disc.leg_contact)
-            if len(legs) != 3 or not (_switch(legs[0]) and _switch(legs[1]) and _switch(legs[2])):
-                return None
-        if seq.fired(Ev.RADAR_LOCK):
-            return None  # a lock to lose
-        # the IMU's figures and limits, no span to dead-reckon first; if the cycle is
-        # quiet, Navigator.propagate's interval and cycle_outputs() in the same call
-        nav = self.nav
-        w_body, f_body, buf = np.empty(3), np.empty(3), np.empty(100)
-        ok, f = quiet_interval(
-            nav._C, da, dv, dt, ti, nav.t, p.cycle_tolerance, p.max_specific_force, p.max_rate,
-            nav.q, nav.r, nav.v, nav.dth_prev, p.gm, p.req, p.j2, nav.P,
-            nav._process_noise(dt), nav._work, w_body, f_body, p.omega, p.rpol, nav._out, buf,
-        )  # fmt: skip
-        if not ok:
-            return None
-        # the cycle is quiet: from here on as step() and _inputs() run it
-        t = float(ti)
-        self.cycle, self.t = k, t
-        nav.mass = self.mass.mass
-        self.last_imu_cycle = c
-        nav.w_body, nav.f_body, nav.t, nav._gap = w_body, f_body, ti, 0.0
-        self.radar_update = upd = _no_update()
-        o = nav._out  # as nav.cycle_outputs() returns them
-        h, h_datum, speed = o[9] - p.ground_radius, o[10], o[11]
-        a = self.sound(h_datum)
-        faults = self._leg_faults(legs, h)
-        inp = _seq_inputs(t, f, h, speed, a, math.nan, False, legs)
-        events = self.faults.cycle(faults, k, t)
-        cmd = self._sequence(inp, k, t, events)
-        update = getattr(self.entry_ctl, "update_arrays", None)
-        if seq.phase in ENTRY_PHASES and update is not None:  # _control's entry branch
-            # the navigator's arrays: contiguous float64 (the kernel's own arrays)
-            on = update(nav.q, nav.v, nav.r, f_body, w_body.copy(), self.dt)
-            cmd.rcs_on_time = [float(x) for x in on]
-            self.last_duty = cmd.engine_duty
-            sol = current_solution(nav, k, upd, buf)
-        else:
-            state = nav.state(k, outputs_current=True)
-            self._control(cmd, state)
-            sol = solution(nav, state, upd)
-        return self._finish(cmd, events, sol)
+        any other (the general path then runs it): quiet.quiet_step."""
+        return quiet_step(self, imu, radar, disc)
 
     def _inputs(self, imu, radar, disc) -> tuple[list, RadarOut | None, SeqInputs]:
         """Check the inputs, run navigation; returns faults, checked radar, sequencer view."""
@@ -508,7 +392,7 @@ class FlightSoftware:
             nav.propagate(np.asarray(imu_ok.delta_angle, float), dv, imu_ok.t, imu_ok.dt)
         if t - nav.t > nav.p.cycle_tolerance:  # as nav.propagate(None, None, t, 0.0)
             nav.propagate(None, None, t, 0.0)  # dead-reckons the rest of the span
-        self.radar_update = _no_update()
+        self.radar_update = no_update()
         if radar_ok is not None and radar_ok.powered and self.radar_power:
             self.radar_update = self.nav.update_radar(radar_ok)
         faults += self._radar_faults(radar_ok)
@@ -519,7 +403,7 @@ class FlightSoftware:
         legs = list(disc_ok.leg_contact) if disc_ok is not None else None
         faults += self._leg_faults(legs, h)
         radar_altitude = radar_ok.altitude if upd.altitude_accepted else math.nan
-        seq_in = _seq_inputs(t, sensed, h, speed, a, radar_altitude, upd.altitude_accepted, legs)
+        seq_in = seq_inputs(t, sensed, h, speed, a, radar_altitude, upd.altitude_accepted, legs)
         return faults, radar_ok, seq_in
 
     def _leg_faults(self, legs: list | None, h: float) -> list:

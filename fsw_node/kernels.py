@@ -209,62 +209,6 @@ def cycle_outputs(
 
 
 @njit
-def quiet_interval(
-    C: np.ndarray,
-    dth_imu: np.ndarray,
-    dv_imu: np.ndarray,
-    dt: float,
-    t: float,
-    nav_t: float,
-    tol: float,
-    max_f: float,
-    max_w: float,
-    q: np.ndarray,
-    r: np.ndarray,
-    v: np.ndarray,
-    dth_prev: np.ndarray,
-    gm: float,
-    req: float,
-    j2: float,
-    P: np.ndarray,
-    Q: np.ndarray,
-    w: np.ndarray,
-    w_body: np.ndarray,
-    f_body: np.ndarray,
-    omega: float,
-    rpol: float,
-    out: np.ndarray,
-    buf: np.ndarray,
-) -> tuple[bool, float]:
-    """A quiet cycle's navigation (fsw_node.core.FlightSoftware._quiet_step) in one call:
-    the IMU check's figures and limits (imu_figures; dt > 0 checked by the caller) and
-    no span to dead-reckon before the sample (Navigator.propagate's test); if they pass,
-    the interval (imu_interval), cycle_outputs into `out`, and a copy of what the
-    navigation solution carries into `buf` (100: r, v, q, w_body, f_body, out[0:3], P by
-    rows). Returns (passed, |dv| / dt); having changed nothing when it did not pass."""
-    fw = np.empty(2)
-    if not imu_figures(dv_imu, dth_imu, dt, t, fw):
-        return False, 0.0
-    f = fw[0]
-    if f > max_f or fw[1] > max_w or t - dt - nav_t > tol:
-        return False, 0.0
-    imu_interval(C, dth_imu, dv_imu, dt, q, r, v, dth_prev, gm, req, j2, P, Q, w, w_body, f_body)
-    cycle_outputs(q, r, v, P, omega, req, rpol, out)
-    for i in range(3):
-        buf[i] = r[i]
-        buf[3 + i] = v[i]
-        buf[10 + i] = w_body[i]
-        buf[13 + i] = f_body[i]
-        buf[16 + i] = out[i]
-    for i in range(4):
-        buf[6 + i] = q[i]
-    for i in range(9):
-        for j in range(9):
-            buf[19 + 9 * i + j] = P[i, j]
-    return True, f
-
-
-@njit
 def kalman_apply(
     P: np.ndarray,
     H: np.ndarray,
@@ -497,11 +441,6 @@ def warm_up() -> None:
     q, r, v, P = state()
     cycle_outputs(q, r, v, P, 0.0, 1.0, 1.0, np.zeros(12))
     imu_figures(z3, z3, 1.0, 0.0, np.zeros(2))
-    q, r, v, P = state()
-    quiet_interval(
-        np.eye(3), z3.copy(), z3.copy(), 1.0, 1.0, 0.0, 1.0, 1.0, 1.0, q, r, v, z3.copy(), 1.0,
-        1.0, 0.0, P, Q, w, z3.copy(), z3.copy(), 0.0, 1.0, np.zeros(12), np.zeros(100),
-    )  # fmt: skip
     for k in (1, 3):
         H, e = np.ones((k, 9)), np.eye(k)
         kalman_apply(np.eye(9), H, np.zeros(k), e, e, np.empty((9, 9)), np.empty(9))
@@ -514,7 +453,8 @@ def warm_up() -> None:
         q, r, v, z3, z3, 0.0, np.eye(3), z3, 1.0, 0.0, P, H, np.zeros(3), e.copy(), e.copy()
     )
     gravity_into(1.0, 0.0, 0.0, 1.0, 1.0, 0.0, np.zeros(3))
-    from fsw_node import descent_kernel, entry_kernel
+    from fsw_node import descent_kernel, entry_kernel, quiet
 
     entry_kernel.warm_up()
     descent_kernel.warm_up()
+    quiet.warm_up()

@@ -56,7 +56,7 @@ def current_solution(
     """solution(nav, nav.state(cycle, outputs_current=True), upd), made in fewer calls:
     the state's outputs as the last Navigator.cycle_outputs left them, and the arrays
     views into one new buffer that holds a copy of each (none is the navigator's own):
-    `buf` when given (kernels.quiet_interval fills it), else made here.
+    `buf` when given (quiet.quiet_interval fills it), else made here.
     tests/unit/test_fsw_fastpaths.py holds the two equal."""
     o = nav._out
     if buf is None:

@@ -94,6 +94,16 @@ class RadarUpdate:
     detail: str = ""
 
 
+_NO_UPDATE = dict(RadarUpdate().__dict__)
+
+
+def no_update() -> RadarUpdate:
+    """RadarUpdate() (nothing done) without the constructor's call."""
+    u = object.__new__(RadarUpdate)
+    u.__dict__.update(_NO_UPDATE)
+    return u
+
+
 class Navigator:
     def __init__(self, p: NavParams, uplink: Uplink):
         self.p = p

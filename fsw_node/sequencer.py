@@ -74,6 +74,25 @@ class SeqInputs:
     legs: list[bool] | None = None  # leg touchdown switches
 
 
+def seq_inputs(t, sensed, h, speed, a, radar_altitude, accepted, legs) -> SeqInputs:
+    """SeqInputs(t=t, ...) of a cycle with valid navigation (mach = speed / a), without the
+    constructor's call, every field in its order."""
+    seq_in = object.__new__(SeqInputs)
+    seq_in.__dict__.update(
+        t=t,
+        sensed_accel=sensed,
+        nav_valid=True,
+        altitude=h,
+        mach=speed / a,
+        speed=speed,
+        speed_of_sound=a,
+        radar_altitude=radar_altitude,
+        radar_accepted=accepted,
+        legs=legs,
+    )
+    return seq_in
+
+
 @dataclass
 class Step:
     trigger: Trigger

@@ -139,8 +139,8 @@ def test_cycle_inputs_and_radar_update_are_their_constructors(fsw):
     """The sequencer's inputs and the no-radar update the core builds without the
     constructors carry exactly their dataclasses' fields, in order; each update is a
     fresh object."""
-    from fsw_node.core import _no_update
     from fsw_node.navigation import RadarUpdate
+    from fsw_node.navigation import no_update as _no_update
     from fsw_node.sequencer import SeqInputs
 
     a, b = _no_update(), _no_update()
