@@ -161,6 +161,34 @@ def _state_rows(
     return rows, enu
 
 
+def _body_truth(b, i: int, rows: np.ndarray, enu: np.ndarray, aoa, mach, qbar, aero) -> BodyTruth:
+    """Body i's BodyTruth from the snapshot's rows (_state_rows) and its aerodynamic
+    figures: the contract's dataclass filled field by field in its order, without the
+    constructor's call (its __post_init__ only makes `parts` a tuple); the arrays are
+    views into the rows."""
+    bt = object.__new__(BodyTruth)
+    bt.__dict__.update(
+        name=b.name,
+        dof=6 if b.rigid else 3,
+        parts=tuple(b.parts),
+        cg_station=b.cg.copy(),
+        position=rows[i, 0:3],
+        velocity=rows[i, 3:6],
+        orientation=rows[i, 6:10],
+        angular_velocity=rows[i, 10:13],
+        position_enu=enu[i, 0:3],
+        velocity_enu=enu[i, 3:6],
+        orientation_enu=enu[i, 6:10],
+        altitude_agl=float(enu[i, 10]),
+        mass=b.mass,
+        total_aoa=aoa,
+        mach=mach,
+        dynamic_pressure=qbar,
+        aero_force=aero,
+    )
+    return bt
+
+
 # the aerodynamic force of a body in a motion snapshot: not evaluated (read-only, shared)
 _NOT_EVALUATED = np.full(3, math.nan)
 _NOT_EVALUATED.setflags(write=False)
@@ -191,35 +219,12 @@ def motion_snapshot(
     rows, enu = _state_rows(train, y, model, none, env, t)
     jn = model.jn
     skip = int(jn[1]) if int(jn[1]) >= 0 and int(jn[0]) != dyn.JN_MASS else -1
-    R, V, Q, W = rows[:, 0:3], rows[:, 3:6], rows[:, 6:10], rows[:, 10:13]
-    P_enu, V_enu, Q_enu = enu[:, 0:3], enu[:, 3:6], enu[:, 6:10]
-    agl = enu[:, 10].tolist()
     nan = math.nan
-    bodies = []
-    for i, b in enumerate(train.bodies):
-        if i == skip:
-            continue
-        bt = object.__new__(BodyTruth)  # the fields in their order, as truth_snapshot
-        bt.__dict__.update(
-            name=b.name,
-            dof=6 if b.rigid else 3,
-            parts=tuple(b.parts),
-            cg_station=b.cg.copy(),
-            position=R[i],
-            velocity=V[i],
-            orientation=Q[i],
-            angular_velocity=W[i],
-            position_enu=P_enu[i],
-            velocity_enu=V_enu[i],
-            orientation_enu=Q_enu[i],
-            altitude_agl=agl[i],
-            mass=b.mass,
-            total_aoa=nan,
-            mach=nan,
-            dynamic_pressure=nan,
-            aero_force=_NOT_EVALUATED,
-        )
-        bodies.append(bt)
+    bodies = [
+        _body_truth(b, i, rows, enu, nan, nan, nan, _NOT_EVALUATED)
+        for i, b in enumerate(train.bodies)
+        if i != skip
+    ]
     return Truth(cycle, t, str(train.configuration), bodies, [], radar_power, _NOT_EVALUATED, nan)
 
 
@@ -238,36 +243,14 @@ def truth_snapshot(
     diagnostics at that state (aero angles, tensions; diag_l[:, 2] the peak tensions of
     the cycle that ended)."""
     rows, enu = _state_rows(train, y, model, diag_b, env, t)
-    R, V, Q, W = rows[:, 0:3], rows[:, 3:6], rows[:, 6:10], rows[:, 10:13]
-    P_enu, V_enu, Q_enu, agl = enu[:, 0:3], enu[:, 3:6], enu[:, 6:10], enu[:, 10]
-    # The contract's dataclasses filled field by field in their order, without the
-    # constructors' calls (BodyTruth's __post_init__ only makes `parts` a tuple).
-    bodies = []
-    agl_l = agl.tolist()
     dbl = diag_b.tolist()
+    bodies = []
     for i, b in enumerate(train.bodies):
         db = dbl[i]
-        bt = object.__new__(BodyTruth)
-        bt.__dict__.update(
-            name=b.name,
-            dof=6 if b.rigid else 3,
-            parts=tuple(b.parts),
-            cg_station=b.cg.copy(),
-            position=R[i],
-            velocity=V[i],
-            orientation=Q[i],
-            angular_velocity=W[i],
-            position_enu=P_enu[i],
-            velocity_enu=V_enu[i],
-            orientation_enu=Q_enu[i],
-            altitude_agl=agl_l[i],
-            mass=b.mass,
-            total_aoa=db[dyn.DB_ALPHA],
-            mach=db[dyn.DB_MACH],
-            dynamic_pressure=db[dyn.DB_QBAR],
-            aero_force=diag_b[i, dyn.DB_FX : dyn.DB_FZ + 1].copy(),
+        aero = diag_b[i, dyn.DB_FX : dyn.DB_FZ + 1].copy()
+        bodies.append(
+            _body_truth(b, i, rows, enu, db[dyn.DB_ALPHA], db[dyn.DB_MACH], db[dyn.DB_QBAR], aero)
         )
-        bodies.append(bt)
     lines = []
     dll = diag_l.tolist()
     for i, ln in enumerate(train.lines):
